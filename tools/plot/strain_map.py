@@ -105,14 +105,17 @@ def colour_limits(grids, field, vmin, vmax):
     return (vmin if vmin is not None else lo), (vmax if vmax is not None else hi)
 
 
-def draw(args):
-    fields = [read_grid(path, args.field) for path in [args.csv] + ([args.compare] if args.compare else [])]
-    labels = args.labels or [os.path.splitext(os.path.basename(p))[0] for p in [args.csv, args.compare] if p]
+def plot_grids(fields, labels, field, out, vmin=None, vmax=None, cmap=None, particles=None, title=None, dpi=200,
+               outline=None):
+    """Draws the grids `fields` (each (x_mm, y_mm, values) from read_grid) on one colour scale, stacked when the
+    sample is more than twice as wide as high, side by side otherwise, and writes the image to `out`.
+    `particles`: (x_mm, y_mm, r_mm) outlines drawn over each map; `outline`: (x_mm, y_mm) polyline (the rough
+    surface, say) drawn over each map."""
     if len(labels) != len(fields):
         raise InputError(f"--labels: expected {len(fields)} labels, got {len(labels)}")
-    vmin, vmax = colour_limits(fields, args.field, args.vmin, args.vmax)
-    description, signed = DESCRIPTIONS.get(args.field, (args.field, True))
-    cmap = args.cmap or ("RdBu_r" if signed else "jet")
+    vmin, vmax = colour_limits(fields, field, vmin, vmax)
+    description, signed = DESCRIPTIONS.get(field, (field, True))
+    cmap = cmap or ("RdBu_r" if signed else "jet")
 
     x0, x1 = min(g[0].min() for g in fields), max(g[0].max() for g in fields)
     y0, y1 = min(g[1].min() for g in fields), max(g[1].max() for g in fields)
@@ -122,7 +125,6 @@ def draw(args):
     panel_h = max(panel_w * (y1 - y0) / max(x1 - x0, 1e-12), 1.5) + 0.9
     rows, cols = (n, 1) if wide else (1, n)
     fig, axes = plt.subplots(rows, cols, figsize=(panel_w * cols + 1.2, panel_h * rows), squeeze=False, constrained_layout=True)
-    particles = read_particles(args.particles) if args.particles else None
     mesh = None
     for ax, (x, y, v), label in zip(axes.flat, fields, labels):
         mesh = ax.pcolormesh(x, y, v, shading="nearest", cmap=cmap, vmin=vmin, vmax=vmax)
@@ -131,19 +133,29 @@ def draw(args):
             ax.add_collection(EllipseCollection(2 * pr, 2 * pr, np.zeros_like(pr), units="xy", offsets=np.column_stack([px, py]),
                                                 offset_transform=ax.transData, facecolors="none", edgecolors="0.3",
                                                 linewidths=0.15))
+        if outline is not None:
+            ax.plot(outline[0], outline[1], color="k", linewidth=0.6)
         ax.set_aspect("equal")
         ax.set_xlim(x0, x1)
         ax.set_ylim(y0, y1)
         ax.set_xlabel("x (mm)")
         ax.set_ylabel("y (mm)")
-        ax.set_title(label if n > 1 or not args.title else args.title, fontsize=10)
-    if args.title and n > 1:
-        fig.suptitle(args.title)
+        ax.set_title(label if n > 1 or not title else title, fontsize=10)
+    if title and n > 1:
+        fig.suptitle(title)
     fig.colorbar(mesh, ax=axes.ravel().tolist(), label=description, shrink=0.9 if wide else 0.8)
-    out = args.out or os.path.splitext(args.csv)[0] + f"-{args.field}.png"
-    fig.savefig(out, dpi=args.dpi)
+    fig.savefig(out, dpi=dpi)
     plt.close(fig)
     return out
+
+
+def draw(args):
+    fields = [read_grid(path, args.field) for path in [args.csv] + ([args.compare] if args.compare else [])]
+    labels = args.labels or [os.path.splitext(os.path.basename(p))[0] for p in [args.csv, args.compare] if p]
+    particles = read_particles(args.particles) if args.particles else None
+    out = args.out or os.path.splitext(args.csv)[0] + f"-{args.field}.png"
+    return plot_grids(fields, labels, args.field, out, vmin=args.vmin, vmax=args.vmax, cmap=args.cmap,
+                      particles=particles, title=args.title, dpi=args.dpi)
 
 
 def main(argv=None):
