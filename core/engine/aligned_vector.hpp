@@ -19,6 +19,7 @@ class AlignedVector {
   static_assert(std::is_trivially_copyable_v<T>, "AlignedVector holds trivially copyable values only");
 
  public:
+  using value_type = T;
   /// Elements per 64-byte line: capacities are rounded up to a multiple of this.
   static constexpr std::size_t padding = simd_alignment / sizeof(T) > 0 ? simd_alignment / sizeof(T) : 1;
 

@@ -91,6 +91,21 @@ class NeighbourList {
     return {rev_pairs_.data() + rev_offsets_[a], static_cast<std::size_t>(rev_offsets_[a + 1] - rev_offsets_[a])};
   }
 
+  /// Writes or reads the list and its springs (see state_archive.hpp). What build() only
+  /// uses as scratch is left out.
+  template <class Archive>
+  void serialize(Archive& a) {
+    a.expect("springs kept", std::string(keep_t_ ? "t" : "") + (keep_r_ ? "r" : ""));
+    a(i_);
+    a(j_);
+    a(spring_t_);
+    a(spring_r_);
+    a(own_offsets_);
+    a(rev_offsets_);
+    a(rev_pairs_);
+    a(tag_at_build_);
+  }
+
   /// Bytes held (pairs, springs, offsets).
   [[nodiscard]] std::size_t bytes() const noexcept {
     return i_.bytes() + j_.bytes() + spring_t_.bytes() + spring_r_.bytes() +

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <string>
 #include <string_view>
 #include <tuple>
 #include <type_traits>
@@ -97,6 +98,16 @@ class ParticleStore<FieldList<Fields...>> {
   /// Reorders every field so that new index k holds old index order[k].
   void permute(std::span<const std::int32_t> order) {
     (permute_one<Fields>(order), ...);
+  }
+
+  /// Writes or reads every field (see state_archive.hpp); the field names must match.
+  template <class Archive>
+  void serialize(Archive& a) {
+    std::string names;
+    ((names += std::string(Fields::name) + ","), ...);
+    a.expect("particle fields", names);
+    a(size_);
+    (a(array<Fields>()), ...);
   }
 
   /// Bytes held by all fields, padding included.

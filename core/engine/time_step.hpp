@@ -1,5 +1,6 @@
-// Critical time steps of a contact's normal, tangential-rotational and rolling modes, the
-// Hertz overlap at a given force, and the Rayleigh estimate reported beside them.
+// Critical time steps of a contact's normal, tangential-rotational and rolling modes (with
+// their dashpots), the Hertz overlap at a given force, and the Rayleigh estimate reported
+// beside them.
 #pragma once
 
 #include <algorithm>
@@ -17,7 +18,15 @@ struct ContactBody {
   double lever = 0.0;
 };
 
-/// 2/omega of each oscillation a contact adds (the stability limit of velocity Verlet).
+/// Dashpot coefficient of each mode of a contact: normal and tangential in N s/m, rolling in
+/// N m s/rad; zero for an undamped mode.
+struct ModeDashpots {
+  double normal = 0.0;
+  double tangential = 0.0;
+  double rolling = 0.0;
+};
+
+/// The stability limit of the engine's integrator for each oscillation a contact adds.
 struct ModeSteps {
   double normal = std::numeric_limits<double>::infinity();
   double tangential = std::numeric_limits<double>::infinity();  ///< stuck contact: translation + rotation
@@ -26,23 +35,37 @@ struct ModeSteps {
 };
 
 namespace detail {
-inline double two_over_omega(double omega_squared) noexcept {
-  return omega_squared > 0.0 ? 2.0 / std::sqrt(omega_squared) : std::numeric_limits<double>::infinity();
+/// The critical step of one mode x'' = -k lambda x - c lambda x' (lambda: the mode's inverse
+/// mass) under velocity Verlet with the dashpot fed the half-step velocity, as World::step
+/// does. Its amplification matrix has determinant 1 - 2 zeta h and trace 2 - h^2 - 2 zeta h
+/// (h = omega dt, omega^2 = k lambda, zeta = c lambda / (2 omega)); the Jury conditions give
+///   dt_crit = (2 / omega) (sqrt(1 + zeta^2) - zeta),
+/// 2/omega undamped, 0.414 of it at zeta = 1 (the paper's damping ratio).
+inline double damped_critical_step(double k, double c, double lambda) noexcept {
+  const double omega_squared = k * lambda;
+  if (!(omega_squared > 0.0)) return std::numeric_limits<double>::infinity();
+  const double omega = std::sqrt(omega_squared);
+  const double zeta = 0.5 * c * lambda / omega;
+  return 2.0 / omega * (std::sqrt(1.0 + zeta * zeta) - zeta);
 }
 }  // namespace detail
 
-/// Modes of a contact with stiffnesses k_n, k_t (N/m) and k_r (N m/rad):
-///   normal      omega^2 = k_n (1/m_i + 1/m_j)
-///   tangential  omega^2 = k_t (1/m_i + 1/m_j + a_i^2/I_i + a_j^2/I_j)   (a stuck contact moves
-///               the centres and turns the grains: 3.5 k_t/m for a sphere on a wall, so that
-///               mode limits the step near 1.07 sqrt(m/k_t) rather than 2 sqrt(m/k_t))
-///   rolling     omega^2 = k_r (1/I_i + 1/I_j)
-inline ModeSteps contact_mode_steps(double k_n, double k_t, double k_r, const ContactBody& i, const ContactBody& j) noexcept {
+/// Modes of a contact with stiffnesses k_n, k_t (N/m) and k_r (N m/rad), and dashpots c:
+///   normal      lambda = 1/m_i + 1/m_j
+///   tangential  lambda = 1/m_i + 1/m_j + a_i^2/I_i + a_j^2/I_j   (a stuck contact moves the
+///               centres and turns the grains: 3.5/m for a sphere on a wall, so that mode limits
+///               the step near 1.07 sqrt(m/k_t) rather than 2 sqrt(m/k_t) when undamped)
+///   rolling     lambda = 1/I_i + 1/I_j
+/// A dashpot set as 2 zeta sqrt(m* k) damps the tangential mode more than zeta, because that
+/// mode's inertia is smaller than m*: zeta sqrt(3.5) = 1.87 zeta for a sphere on a wall, which
+/// brings its critical step to 0.25 of 2/omega at zeta = 1.
+inline ModeSteps contact_mode_steps(double k_n, double k_t, double k_r, const ContactBody& i, const ContactBody& j,
+                                    const ModeDashpots& c = {}) noexcept {
   ModeSteps s;
-  s.normal = detail::two_over_omega(k_n * (i.inv_mass + j.inv_mass));
-  s.tangential = detail::two_over_omega(
-      k_t * (i.inv_mass + j.inv_mass + i.lever * i.lever * i.inv_inertia + j.lever * j.lever * j.inv_inertia));
-  s.rolling = detail::two_over_omega(k_r * (i.inv_inertia + j.inv_inertia));
+  s.normal = detail::damped_critical_step(k_n, c.normal, i.inv_mass + j.inv_mass);
+  s.tangential = detail::damped_critical_step(
+      k_t, c.tangential, i.inv_mass + j.inv_mass + i.lever * i.lever * i.inv_inertia + j.lever * j.lever * j.inv_inertia);
+  s.rolling = detail::damped_critical_step(k_r, c.rolling, i.inv_inertia + j.inv_inertia);
   return s;
 }
 

@@ -44,6 +44,18 @@ struct Wall {
     displacement_y += dy;
   }
 
+  /// Writes or reads the whole wall (see core/engine/state_archive.hpp).
+  template <class Archive>
+  void serialize(Archive& a) {
+    a(name);
+    a(x);
+    a(y);
+    a(segment_material);
+    for (double* v : {&vx, &vy, &displacement_x, &displacement_y, &fx, &fy, &torque}) a(*v);
+    a(segment_fx);
+    a(segment_fy);
+  }
+
   [[nodiscard]] double centroid_x() const noexcept { return mean(x); }
   [[nodiscard]] double centroid_y() const noexcept { return mean(y); }
 

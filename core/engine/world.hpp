@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "../../kernels/contact_model.hpp"
@@ -24,6 +25,7 @@
 #include "mass_model.hpp"
 #include "neighbour_list.hpp"
 #include "particle_store.hpp"
+#include "state_archive.hpp"
 #include "time_step.hpp"
 #include "wall.hpp"
 
@@ -204,6 +206,61 @@ class World {
     for (std::int64_t s = 0; s < steps; ++s) step();
   }
 
+  // ---- checkpoints -------------------------------------------------------------------------
+
+  /// The whole state as bytes: particles, walls, neighbour list with its springs, wall
+  /// contacts, pair constants, clock and counters. restore_state() on a World of the same
+  /// Model with as many materials continues bit for bit as this one would have.
+  [[nodiscard]] std::string save_state() const {
+    StateWriter w;
+    const_cast<World&>(*this).serialize(w);  // the writer only reads
+    return w.bytes();
+  }
+
+  /// Replaces this world's state by a saved one; throws StateError if the bytes are not a
+  /// state of this Model.
+  void restore_state(std::string_view bytes) {
+    StateReader r(bytes);
+    serialize(r);
+    if (!r.done()) throw StateError("checkpoint: trailing bytes after the world's state");
+  }
+
+  /// The walk save_state and restore_state share (see state_archive.hpp); public so that a
+  /// protocol holding a World can put both in one archive.
+  template <class Archive>
+  void serialize(Archive& a) {
+    a.expect("model", Model::describe());
+    a.expect("materials", std::to_string(materials_.size()));
+    a(materials_);
+    store_.serialize(a);
+    a(index_of_tag_);
+    std::uint64_t walls = walls_.size();
+    a(walls);
+    if constexpr (Archive::reading) walls_.resize(static_cast<std::size_t>(walls));
+    for (auto& w : walls_) w.serialize(a);
+    a(wall_ref_);
+    neighbours_.serialize(a);
+    for (auto* v : {&pair_fx_, &pair_fy_, &pair_ti_, &pair_tj_}) a(*v);
+    a(wall_candidate_offsets_);
+    a(wall_candidates_);
+    a(wall_contacts_);
+    for (std::size_t i = 0; i < materials_.size(); ++i)
+      for (std::size_t j = i; j < materials_.size(); ++j) {
+        PairParams p = table_(i, j);
+        a(p);
+        if constexpr (Archive::reading) table_.set(i, j, p);
+      }
+    a(gravity_);
+    a(dt_);
+    a(skin_);
+    a(growth_since_rebuild_);
+    a(reorder_every_);
+    a(time_);
+    a(steps_);
+    a(initialised_);
+    a(stats_);
+  }
+
   // ---- state -------------------------------------------------------------------------------
 
   [[nodiscard]] std::size_t size() const noexcept { return store_.size(); }
@@ -273,9 +330,7 @@ class World {
   [[nodiscard]] ModeSteps current_mode_steps() const {
     ModeSteps worst;
     for_each_contact([&](const TouchingContact& c) {
-      const double s = std::sqrt(c.r_eff * c.overlap);
-      const ModeSteps m = contact_mode_steps(Model::normal_slot::stiffness(c.params, s), friction_stiffness(c.params, s),
-                                             rolling_stiffness(c.params, s, c.r_eff), c.body_i, c.body_j);
+      const ModeSteps m = modes_of(c.params, std::sqrt(c.r_eff * c.overlap), c.r_eff, c.body_i, c.body_j);
       worst.normal = std::min(worst.normal, m.normal);
       worst.tangential = std::min(worst.tangential, m.tangential);
       worst.rolling = std::min(worst.rolling, m.rolling);
@@ -304,11 +359,9 @@ class World {
     auto consider = [&](const PairParams& p, std::size_t ma, double ra, std::size_t mb, double rb, bool wall) {
       const double r_eff = wall ? ra : ra * rb / (ra + rb);
       const double overlap = hertz_overlap_at_force(force, p.e_star, r_eff);
-      const double s = std::sqrt(r_eff * overlap);
       const ContactBody bi = body(ma, ra, ra - (wall ? overlap : 0.5 * overlap));
       const ContactBody bj = wall ? ContactBody{} : body(mb, rb, rb - 0.5 * overlap);
-      const ModeSteps m = contact_mode_steps(Model::normal_slot::stiffness(p, s), friction_stiffness(p, s),
-                                             rolling_stiffness(p, s, r_eff), bi, bj);
+      const ModeSteps m = modes_of(p, std::sqrt(r_eff * overlap), r_eff, bi, bj);
       worst.normal = std::min(worst.normal, m.normal);
       worst.tangential = std::min(worst.tangential, m.tangential);
       worst.rolling = std::min(worst.rolling, m.rolling);
@@ -500,6 +553,31 @@ class World {
     if constexpr (Model::has_rolling)
       return Model::rolling_slot::stiffness(p, Model::normal_slot::stiffness(p, s), r_eff);
     return 0.0;
+  }
+
+  /// The critical steps of one contact's modes at s = sqrt(R* d), with the dashpots the
+  /// model gives them (the same coefficients the kernels use).
+  [[nodiscard]] ModeSteps modes_of(const PairParams& p, double s, double r_eff, const ContactBody& bi,
+                                   const ContactBody& bj) const {
+    const double k_n = Model::normal_slot::stiffness(p, s);
+    const double k_t = friction_stiffness(p, s);
+    const double k_r = rolling_stiffness(p, s, r_eff);
+    ModeDashpots c;
+    if constexpr (Model::has_damping) {
+      const double m_eff = 1.0 / (bi.inv_mass + bj.inv_mass);
+      c.normal = model_.damping.normal(m_eff, k_n);
+      if constexpr (Model::has_friction) c.tangential = model_.damping.tangential(m_eff, k_t);
+      if constexpr (Model::has_rolling) {
+        // I_r as the kernels form it (Ai et al. 2011, Eq. 15); a wall adds no inertia.
+        auto about_contact = [](const ContactBody& b) {
+          return b.inv_inertia > 0.0 ? 1.0 / b.inv_inertia + b.lever * b.lever / b.inv_mass : 0.0;
+        };
+        const double ii = about_contact(bi), ij = about_contact(bj);
+        const double i_roll = ij > 0.0 ? ii * ij / (ii + ij) : ii;
+        c.rolling = 2.0 * model_.damping.ratio_tangential * std::sqrt(i_roll * k_r);
+      }
+    }
+    return contact_mode_steps(k_n, k_t, k_r, bi, bj, c);
   }
 
   [[nodiscard]] ContactBody body_of(std::size_t k, double lever) const {

@@ -73,35 +73,50 @@ class InterfaceShearTest {
   /// Rough segments of the lower wall: [first, last).
   [[nodiscard]] std::array<std::size_t, 2> rough_segments() const noexcept { return rough_; }
 
-  /// Preparation, in three stages:
-  ///  1. radius expansion in the closed box with reduced friction, to the size that gives the
-  ///     target porosity (or until the mean wall stress reaches expansion_stress_factor times
-  ///     the target, so overlaps stay small);
-  ///  2. consolidation under the servo, still with reduced friction, so the packing relaxes
-  ///     into the densest state it can hold at the normal stress;
-  ///  3. the shearing friction switched on and consolidation until stress, unbalanced force
-  ///     and kinetic energy settle.
-  /// A 2D packing of disks cannot reach the paper's porosity of 0.12 without large overlaps:
-  /// stage 2 gives back what it cannot hold, and the porosity reached is reported.
+  /// Preparation, in four stages, all but the last with reduced friction (friction_preparation)
+  /// so that the grains slide into a dense packing:
+  ///  1. radius expansion in the closed box at growth_per_step until the grains jam (the mean
+  ///     wall stress reaches jamming_stress_fraction of the target);
+  ///  2. growth to full size at a quasi-static rate (preparation_inertial_number) with the top
+  ///     wall under the servo, which rises as the grains grow;
+  ///  3. consolidation under the servo until stress and unbalanced force settle;
+  ///  4. the shearing friction switched on and consolidation again.
+  /// The grains end at their requested sizes. A 2D packing of disks cannot reach the paper's
+  /// porosity of 0.12 without large overlaps; the grain count is chosen for the porosity the
+  /// procedure reaches (expected_porosity) so the sample fills the box height, and the porosity
+  /// reached is reported.
   template <class Progress>
   void prepare(Progress&& progress) {
     set_friction(spec_.friction_preparation, spec_.friction_preparation, spec_.friction_preparation);
     choose_time_step();
     world_.initialise();
     double fraction = spec_.initial_radius_fraction;
+    const std::int64_t budget = spec_.max_preparation_steps;
     std::int64_t s = 0;
-    constexpr std::int64_t window = 500;
-    double stress_sum = 0.0;
-    for (; s < spec_.max_preparation_steps && fraction < 1.0; ++s) {
-      const double f = std::min(1.0 + spec_.growth_per_step, 1.0 / fraction);
+    auto grow = [&](double rate) {
+      const double f = std::min(1.0 + rate, 1.0 / fraction);
       world_.scale_radii(f);
       fraction *= f;
+    };
+    const double jammed = spec_.jamming_stress_fraction * spec_.normal_stress;
+    for (; s < budget && fraction < 1.0; ++s) {
+      grow(spec_.growth_per_step);
       world_.step();
-      stress_sum += mean_wall_stress();
-      if ((s + 1) % window == 0) {
-        progress("expanding radii", fraction);
-        if (stress_sum / window >= spec_.expansion_stress_factor * spec_.normal_stress) break;
-        stress_sum = 0.0;
+      if (s % 100 == 0) {
+        if (mean_wall_stress() >= jammed) break;
+        if (s % 2000 == 0) progress("expanding radii", fraction);
+      }
+    }
+    const double t_p = spec_.d50() * std::sqrt(spec_.density * spec_.density_scaling / spec_.normal_stress);
+    const double slow = spec_.preparation_inertial_number * world_.time_step() / t_p;
+    const double cap = 2.0 * spec_.preparation_inertial_number / spec_.quasi_static_limit;
+    for (; s < budget && fraction < 1.0; ++s) {
+      grow(slow);
+      servo(cap);
+      world_.step();
+      if (s % 2000 == 0) {
+        if (mean_wall_stress() >= spec_.expansion_stress_factor * spec_.normal_stress) break;
+        progress("growing under the servo", fraction);
       }
     }
     preparation_.expansion_steps = s;
@@ -333,7 +348,7 @@ class InterfaceShearTest {
     const InterfaceShearSpec& s = spec_;
     const double area = s.length * s.height - surface_area_below();
     const double mean_r2 = (s.d_min * s.d_min + s.d_min * s.d_max + s.d_max * s.d_max) / 12.0;
-    const auto n = static_cast<std::size_t>(std::llround((1.0 - s.target_porosity) * area / (std::numbers::pi * mean_r2)));
+    const auto n = static_cast<std::size_t>(std::llround((1.0 - std::max(s.target_porosity, s.expected_porosity)) * area / (std::numbers::pi * mean_r2)));
     std::mt19937_64 rng(s.seed);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     std::vector<double> radii(n);
@@ -408,8 +423,9 @@ class InterfaceShearTest {
   /// (Hertz) part of the stress the grains exert on the wall and k the summed normal stiffness
   /// of its contacts, so that one step corrects a fraction alpha of the error. The dashpot part
   /// is left out of the error: it follows the wall's own speed and would make the servo chatter.
-  /// The speed is capped at the quasi-static speed (and a tenth of the skin per step).
-  void servo() {
+  /// The speed is capped at `speed_factor` times the quasi-static speed (and a tenth of the
+  /// skin per step).
+  void servo(double speed_factor = 1.0) {
     Wall& top = world_.walls()[top_wall];
     double k_sum = 0.0, f_elastic = 0.0;
     const auto& p = world_.particles();
@@ -429,7 +445,7 @@ class InterfaceShearTest {
     }
     const double area = spec_.length * spec_.out_of_plane();
     const double dt = world_.time_step();
-    const double v_cap = std::min(0.1 * world_.skin() / dt, quasi_static_speed());
+    const double v_cap = std::min(0.1 * world_.skin() / dt, speed_factor * quasi_static_speed());
     if (k_sum <= 0.0) {
       top.vy = -v_cap;  // nothing touches the wall: approach
       return;

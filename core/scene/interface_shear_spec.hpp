@@ -56,12 +56,15 @@ struct InterfaceShearSpec {
   int columns = 16;
   double column_width_d50 = 2.0;
   // Numerics.
-  double safety = 0.2;          ///< time step as a fraction of the critical step at the working load
+  double safety = 0.4;  ///< time step as a fraction of the damped critical step at the working load
   double output_interval = 0.01e-3;  ///< shear displacement between rows of series.csv, m
   double servo_relaxation = 0.5;     ///< alpha of the servo: fraction of the stress error corrected per step
   // Preparation.
+  double expected_porosity = 0.17;       ///< what preparation reaches when target_porosity cannot be
   double initial_radius_fraction = 0.6;  ///< radii start at this fraction of their size
-  double growth_per_step = 2.0e-5;       ///< relative radius growth per step during expansion
+  double growth_per_step = 2.0e-5;       ///< relative radius growth per step before the grains jam
+  double jamming_stress_fraction = 0.05;  ///< the grains count as jammed at this fraction of the target stress
+  double preparation_inertial_number = 1.0e-2;  ///< growth rate once jammed, and the servo's speed cap then
   double expansion_stress_factor = 5.0;  ///< expansion stops early at this multiple of the target stress
   double consolidation_tolerance = 0.01;  ///< |sigma - target| / target to accept consolidation
   double unbalanced_force_limit = 0.02;   ///< mean unbalanced force / mean contact force

@@ -219,3 +219,78 @@ TEST_CASE("A particle sliding across the joint of two wall segments feels no jum
   const auto peak = normal_force_along({-2e-5, 0.0, -2e-5});
   for (std::size_t s = 1; s < peak.size(); ++s) CHECK(std::abs(peak[s] - peak[s - 1]) < 0.05 * flat[0]);
 }
+
+TEST_CASE("The damped critical step is the stability limit of a resting contact", "[engine][stability]") {
+  // The closed form first: 2/omega undamped, 2 (sqrt 2 - 1)/omega at zeta = 1.
+  CHECK_THAT(detail::damped_critical_step(4.0, 0.0, 1.0), WithinRel(1.0, 1e-12));
+  CHECK_THAT(detail::damped_critical_step(1.0, 2.0, 1.0), WithinRel(2.0 * (std::sqrt(2.0) - 1.0), 1e-12));
+  // Then the engine: a grain resting on a floor under gravity, pushed 1 % deeper than its
+  // equilibrium overlap, run at 0.9 and 1.1 of the critical step its contact reports. Below
+  // the limit the disturbance stays within the discrete orbit's bound (2.3 times the push at
+  // 0.9 undamped) or dies away; above it, it grows until the grain bounces.
+  const double r = 0.5e-3, g = 9.81;
+  for (const double zeta : {0.0, 0.5, 1.0}) {
+    auto disturbance = [&](double fraction) {
+      auto w = make_world<FrictionlessModel>(quartz(), 0.0, 0.0, zeta, 0.0);
+      const PairParams p = w.pair_table()(0, 0);
+      const double m = mass_properties(MassModel::sphere, r, quartz().density).mass;
+      const double d0 = hertz_overlap_at_force(m * g, p.e_star, r);
+      const double push = 0.01 * d0;
+      w.add_particle(1, 0.0, r - d0 - push, r, 0);
+      w.add_wall(Wall::polyline("floor", {-0.01, 0.01}, {0.0, 0.0}, 0));
+      w.set_gravity(0.0, -g);
+      w.set_time_step(1e-12);
+      w.initialise();
+      w.set_time_step(fraction * w.current_mode_steps().normal);
+      double worst = 0.0;
+      for (int s = 0; s < 400; ++s) {
+        w.step();
+        if (s >= 200) worst = std::max(worst, std::abs(r - w.particles().get<field::Y>()[0] - d0));
+      }
+      return worst / push;
+    };
+    INFO("zeta = " << zeta);
+    CHECK(disturbance(0.9) < 2.5);
+    CHECK(disturbance(1.1) > 20.0);
+  }
+}
+
+TEST_CASE("A restored state continues bit for bit; a damaged one is refused", "[engine][checkpoint]") {
+  // A packing falling onto a saw-tooth floor between side walls: pair and wall springs,
+  // rebuilds and reorderings all happen in the steps after the save.
+  auto build = [] {
+    auto w = make_world<FullModel>(quartz(), 0.5, 0.1, 0.3, 0.3);
+    add_random_packing(w, 10, 10, 0.3e-3, 0.5e-3, 0.5, 500.0, 5);
+    w.add_wall(Wall::polyline("floor", {-1e-3, 2e-3, 4e-3, 6e-3, 8e-3, 11e-3}, {-1e-3, -0.5e-3, -1e-3, -0.5e-3, -1e-3, -1e-3}, 0));
+    w.add_wall(Wall::polyline("left", {-1e-3, -1e-3}, {20e-3, -1e-3}, 0));
+    w.add_wall(Wall::polyline("right", {11e-3, 11e-3}, {-1e-3, 20e-3}, 0, -0.01, 0.0));
+    w.set_gravity(0.0, -9.81);
+    w.set_reorder_every(2);
+    w.set_skin(2e-6);  // frequent rebuilds
+    w.set_time_step(0.2 * w.mode_steps_at_force(w.estimated_working_force()).critical());
+    return w;
+  };
+  auto original = build();
+  original.run(3000);
+  const std::string state = original.save_state();
+  original.run(4000);
+
+  auto resumed = build();
+  resumed.restore_state(state);
+  resumed.run(4000);
+  REQUIRE(original.statistics().reorders > 2);
+  CHECK(resumed.steps() == original.steps());
+  const auto& a = original.particles();
+  const auto& b = resumed.particles();
+  for (std::size_t k = 0; k < original.size(); ++k) {
+    REQUIRE(a.get<field::X>()[k] == b.get<field::X>()[k]);
+    REQUIRE(a.get<field::Y>()[k] == b.get<field::Y>()[k]);
+    REQUIRE(a.get<field::Omega>()[k] == b.get<field::Omega>()[k]);
+  }
+  CHECK(original.walls()[0].fy == resumed.walls()[0].fy);
+
+  auto other = build();
+  CHECK_THROWS_AS(other.restore_state(state.substr(0, state.size() / 2)), StateError);
+  auto no_rolling = make_world<NoRollingModel>(quartz());
+  CHECK_THROWS_WITH(no_rolling.restore_state(state), Catch::Matchers::Contains("model"));
+}
