@@ -9,11 +9,17 @@ set(INTERPHASE_CLI_SOURCES
   cli/cli.cpp
   cli/run_scene.cpp
   cli/run_interface_shear.cpp
+  cli/figures.cpp
   cli/orient_command.cpp
   cli/strain_command.cpp
+  cli/bands_command.cpp
 )
 
 add_library(interphase_cli STATIC ${INTERPHASE_CLI_SOURCES})
+# Runs draw their figures with the scripts of tools/plot: installed beside the program, or
+# from this source tree for the build tree's program.
+set_source_files_properties(cli/figures.cpp PROPERTIES
+  COMPILE_DEFINITIONS "INTERPHASE_SOURCE_PLOT_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/plot\"")
 target_include_directories(interphase_cli PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/cli")
 target_link_libraries(interphase_cli
   PUBLIC
@@ -31,3 +37,4 @@ set_target_properties(interphase_exe PROPERTIES
 target_link_libraries(interphase_exe PRIVATE interphase_cli interphase_project_flags)
 
 install(TARGETS interphase_exe RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES plot/interface_shear.py plot/strain_map.py plot/bands.py DESTINATION ${CMAKE_INSTALL_DATADIR}/interphase/plot)

@@ -14,6 +14,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "../../kernels/contact_model.hpp"
@@ -69,6 +70,8 @@ class InterfaceShearTest {
   [[nodiscard]] const Profile& surface() const noexcept { return surface_; }
   [[nodiscard]] Roughness surface_roughness() const { return roughness(surface_, spec_.d50()); }
   [[nodiscard]] double shear_velocity() const noexcept { return shear_velocity_; }
+  /// Height of the top wall when shearing began (above the dead zones, y = 0), m.
+  [[nodiscard]] double top_at_start() const noexcept { return top_start_; }
   [[nodiscard]] const PreparationReport& preparation() const noexcept { return preparation_; }
   /// Rough segments of the lower wall: [first, last).
   [[nodiscard]] std::array<std::size_t, 2> rough_segments() const noexcept { return rough_; }
@@ -165,30 +168,72 @@ class InterfaceShearTest {
     return (w[top_wall].fy / spec_.length + (w[right_wall].fx - w[left_wall].fx) / h) / (3.0 * t);
   }
 
-  /// Shears to the requested displacement; calls on_row(state) every output interval and
-  /// on_snapshot(displacement) at each snapshot displacement (and on_row once at the start).
-  template <class OnRow, class OnSnapshot>
-  void shear(OnRow&& on_row, OnSnapshot&& on_snapshot) {
+  /// Shears to the requested displacement; calls on_row(state) every output interval (and
+  /// once at the start) and on_snapshot(displacement) at each snapshot displacement. Resumes
+  /// where a restored state stopped. `stop` (checked after each row) ends the call early;
+  /// calling shear again continues.
+  template <class OnRow, class OnSnapshot, class Stop>
+  void shear(OnRow&& on_row, OnSnapshot&& on_snapshot, Stop&& stop) {
     auto& lower = world_.walls()[lower_wall];
-    lower.vx = -shear_velocity_;
-    const double start_x = lower.displacement_x;
-    auto displacement = [&] { return start_x - lower.displacement_x; };
-    std::size_t next_snapshot = 0;
     auto snapshots = spec_.snapshot_displacements;
     std::sort(snapshots.begin(), snapshots.end());
-    double next_row = 0.0;
-    on_row(state(0.0));
+    if (!cursor_.started) {
+      cursor_ = {true, lower.displacement_x, 0, 0.0};
+      lower.vx = -shear_velocity_;
+      on_row(state(0.0));
+      if (stop()) return;
+    }
+    auto displacement = [&] { return cursor_.start_x - lower.displacement_x; };
     while (displacement() < spec_.shear_displacement - 1e-15) {
       servo();
       world_.step();
       const double u = displacement();
-      while (next_snapshot < snapshots.size() && u >= snapshots[next_snapshot] - 1e-12) on_snapshot(snapshots[next_snapshot++]);
-      if (u >= next_row + spec_.output_interval - 1e-15 || u >= spec_.shear_displacement - 1e-15) {
-        next_row = u;
+      while (cursor_.next_snapshot < snapshots.size() && u >= snapshots[cursor_.next_snapshot] - 1e-12)
+        on_snapshot(snapshots[cursor_.next_snapshot++]);
+      if (u >= cursor_.next_row + spec_.output_interval - 1e-15 || u >= spec_.shear_displacement - 1e-15) {
+        cursor_.next_row = u;
         on_row(state(u));
+        if (stop()) return;
       }
     }
     lower.vx = 0.0;
+  }
+
+  template <class OnRow, class OnSnapshot>
+  void shear(OnRow&& on_row, OnSnapshot&& on_snapshot) {
+    shear(on_row, on_snapshot, [] { return false; });
+  }
+
+  /// Shear displacement reached, m (0 before shearing).
+  [[nodiscard]] double shear_displacement() const {
+    return cursor_.started ? cursor_.start_x - world_.walls()[lower_wall].displacement_x : 0.0;
+  }
+  [[nodiscard]] bool finished() const { return cursor_.started && shear_displacement() >= spec_.shear_displacement - 1e-15; }
+
+  /// The test's whole state (world, preparation, columns, shear progress) as bytes, and back
+  /// into a test built from the same spec; see core/engine/state_archive.hpp.
+  [[nodiscard]] std::string save_state() const {
+    StateWriter w;
+    const_cast<InterfaceShearTest&>(*this).serialize(w);  // the writer only reads
+    return w.bytes();
+  }
+  void restore_state(std::string_view bytes) {
+    StateReader r(bytes);
+    serialize(r);
+    if (!r.done()) throw StateError("checkpoint: trailing bytes after the test's state");
+  }
+  template <class Archive>
+  void serialize(Archive& a) {
+    world_.serialize(a);
+    a(preparation_);
+    std::uint64_t n = columns_.size();
+    a(n);
+    if constexpr (Archive::reading) columns_.resize(static_cast<std::size_t>(n));
+    for (auto& c : columns_) a(c);
+    a(working_force_);
+    a(shear_velocity_);
+    a(top_start_);
+    a(cursor_);
   }
 
   /// The measures of one instant (series.csv).
@@ -473,9 +518,18 @@ class InterfaceShearTest {
   std::array<std::size_t, 2> rough_{0, 0};
   PreparationReport preparation_;
   std::vector<std::vector<std::int32_t>> columns_;
+  /// Where shearing stands: started, the lower wall's displacement at the start, the next
+  /// snapshot and the displacement of the last row.
+  struct ShearCursor {
+    bool started = false;
+    double start_x = 0.0;
+    std::size_t next_snapshot = 0;
+    double next_row = 0.0;
+  };
   double working_force_ = 0.0;
   double shear_velocity_ = 0.0;
   double top_start_ = 0.0;
+  ShearCursor cursor_;
 };
 
 }  // namespace interphase::scene

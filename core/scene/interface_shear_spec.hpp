@@ -58,6 +58,7 @@ struct InterfaceShearSpec {
   // Numerics.
   double safety = 0.4;  ///< time step as a fraction of the damped critical step at the working load
   double output_interval = 0.01e-3;  ///< shear displacement between rows of series.csv, m
+  double checkpoint_minutes = 10.0;  ///< wall time between checkpoints while shearing; 0 = none
   double servo_relaxation = 0.5;     ///< alpha of the servo: fraction of the stress error corrected per step
   // Preparation.
   double expected_porosity = 0.17;       ///< what preparation reaches when target_porosity cannot be

@@ -1,4 +1,4 @@
-add_executable(test_unit test_contact.cpp test_engine.cpp test_scene.cpp test_orientation.cpp test_strain.cpp)
+add_executable(test_unit test_contact.cpp test_engine.cpp test_scene.cpp test_orientation.cpp test_strain.cpp test_bands.cpp)
 target_link_libraries(test_unit PRIVATE interphase::interphase interphase_project_flags Catch2::Catch2WithMain)
 # Long tests ([slow]) run apart, so the sanitizer stage can leave them out.
 add_test(NAME unit COMMAND test_unit "~[slow]")

@@ -11,6 +11,7 @@
 
 #include "interphase/core/error.hpp"
 #include "interphase/core/version.hpp"
+#include "bands_command.hpp"
 #include "orient_command.hpp"
 #include "run_scene.hpp"
 #include "scene_loader.hpp"
@@ -40,7 +41,18 @@ int interphase_main(int argc, char** argv) {
   bool no_progress = false;
 
   CLI::App* run = app.add_subcommand("run", "Run a scene file and write its outputs to DIR");
-  run->add_option("SCENE", scene_file, "The scene file (TOML)")->required();
+  std::string resume_dir;
+  double stop_at_mm = 0.0;
+  bool no_figures = false;
+  CLI::Option* scene_opt = run->add_option("SCENE", scene_file, "The scene file (TOML)");
+  CLI::Option* resume_opt =
+      run->add_option("--resume", resume_dir, "Finish the interrupted interface shear run in DIR from its checkpoint")
+          ->type_name("DIR");
+  scene_opt->excludes(resume_opt);
+  CLI::Option* stop_opt =
+      run->add_option("--stop-at", stop_at_mm, "Interface shear: stop at this shear displacement (mm), writing a checkpoint")
+          ->check(CLI::PositiveNumber);
+  run->add_flag("--no-figures", no_figures, "Do not draw DIR/figures/");
   run->add_option("--out", out_dir, "Output directory")->capture_default_str();
   run->add_option("--set", overrides, "Override one key of the scene file, e.g. time.safety=0.1")
       ->type_name("KEY=VALUE")
@@ -53,6 +65,8 @@ int interphase_main(int argc, char** argv) {
   CLI::App* orient = add_orient_command(app, orient_args);
   StrainArgs strain_args;
   CLI::App* strain = add_strain_command(app, strain_args);
+  BandsArgs bands_args;
+  CLI::App* bands = add_bands_command(app, bands_args);
 
   try {
     app.parse(argc, argv);
@@ -64,11 +78,21 @@ int interphase_main(int argc, char** argv) {
     if (run->parsed()) {
       options.out_dir = out_dir;
       options.progress = !no_progress;
+      options.figures = !no_figures;
+      if (stop_opt->count() > 0) options.stop_at = 1e-3 * stop_at_mm;
+      if (resume_opt->count() > 0) {
+        if (!overrides.empty()) throw InputError("--resume: --set is not allowed; the run keeps the overrides it began with");
+        return resume_interface_shear(resume_dir, options);
+      }
+      if (scene_file.empty()) throw InputError("run: a SCENE file or --resume DIR is required");
+      options.scene_file = scene_file;
+      options.overrides = overrides;
       const scene::SceneSpec spec = load_scene(scene_file, overrides);
       return run_scene(spec, options);
     }
     if (orient->parsed()) return run_orient(orient_args, std::cout);
     if (strain->parsed()) return run_strain(strain_args, std::cout);
+    if (bands->parsed()) return run_bands(bands_args, std::cout);
     std::cerr << "interphase: error: no command given\n";
     return exit_input;
   } catch (const InputError& e) {

@@ -6,7 +6,8 @@ namespace interphase::cli {
 
 /// `interphase run SCENE.toml [--out DIR] [--set KEY=VALUE]... [--threads N] [--no-progress]`,
 /// `interphase strain REF CUR [...]` (strain_command.hpp), `interphase orient --phi --psi --beta`
-/// (orient_command.hpp), `interphase --version`, `interphase --help`.
+/// (orient_command.hpp), `interphase bands RUNDIR [...]` (bands_command.hpp), `interphase --version`,
+/// `interphase --help`.
 ///
 /// Returns the process exit status: 0 on success (and for --help and --version), 1 for an
 /// internal error, 2 for bad input (a bad scene, an unknown flag, a bad option value),

@@ -1,14 +1,22 @@
 // Runs an interface shear test ([interface_shear]): prepares the sample, shears it, and writes
-// summary.json, series.csv, columns.csv and snapshots (each file written whole or not at all).
+// summary.json, series.csv, columns.csv, surface.csv and snapshots (each file written whole or
+// not at all), checkpoints to resume from, and the figures.
 #include <omp.h>
 
 #include <chrono>
 #include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
+#include "bands_command.hpp"
+#include "figures.hpp"
+#include "interphase/core/engine/state_archive.hpp"
 #include "interphase/core/error.hpp"
 #include "interphase/core/io/atomic_file.hpp"
 #include "interphase/core/io/snapshot.hpp"
@@ -16,6 +24,7 @@
 #include "interphase/core/version.hpp"
 #include "progress.hpp"
 #include "run_scene.hpp"
+#include "scene_loader.hpp"
 
 namespace interphase::cli {
 
@@ -30,6 +39,31 @@ using scene::ShearState;
 constexpr const char* series_header =
     "step,time_s,shear_displacement_mm,normal_stress_kpa,shear_stress_kpa,surface_normal_stress_kpa,stress_ratio,"
     "dilation_mm,top_wall_y_mm,kinetic_energy_j,unbalanced_force_ratio,coordination_number,inertial_number\n";
+constexpr const char* columns_header = "snapshot_mm,column,id,x0_mm,y0_mm,x_mm,y_mm,ux_mm,uy_mm\n";
+constexpr const char* checkpoint_name = "checkpoint.bin";
+constexpr int exit_interrupted = 130;
+
+// SIGINT and SIGTERM ask the shear loop to stop at the next row and write a checkpoint.
+volatile std::sig_atomic_t interrupt_requested = 0;
+extern "C" void request_interrupt(int) { interrupt_requested = 1; }
+
+/// Installs the handlers for the lifetime of a run and puts the previous ones back.
+class InterruptGuard {
+ public:
+  InterruptGuard() : int_(std::signal(SIGINT, request_interrupt)), term_(std::signal(SIGTERM, request_interrupt)) {
+    interrupt_requested = 0;
+  }
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
+  ~InterruptGuard() {
+    std::signal(SIGINT, int_);
+    std::signal(SIGTERM, term_);
+  }
+
+ private:
+  void (*int_)(int);
+  void (*term_)(int);
+};
 
 void append_row(std::string& out, const ShearState& s) {
   append_number(out, s.step);
@@ -49,151 +83,356 @@ std::string mm_label(double metres) {
   return buf;
 }
 
-template <class Model>
-int run_test(const fs::path& source, const InterfaceShearSpec& spec, const RunOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  std::optional<InterfaceShearTest<Model>> built;
-  try {
-    built.emplace(spec);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(source.string() + ": interface_shear: " + e.what());
-  } catch (const std::runtime_error& e) {
-    throw InputError(source.string() + ": interface_shear: " + e.what());
-  }
-  InterfaceShearTest<Model>& test = *built;
-  auto& world = test.world();
-
-  const fs::path out = options.out_dir;
-  fs::create_directories(out / "snapshots");
-  {
-    Progress progress(options.progress, 1);
-    test.prepare([&](const char* stage, double fraction) {
-      progress.report(fraction, [&] { return std::string(stage) + ", step " + std::to_string(world.steps()); });
-    });
-    progress.finish();
-  }
-  const scene::PreparationReport prep = test.preparation();
-  if (!prep.converged)
-    std::cerr << "interphase: warning: consolidation did not settle within " << spec.max_preparation_steps
-              << " steps (unbalanced force ratio " << prep.unbalanced_force_ratio << ", limit " << spec.unbalanced_force_limit
-              << "); shearing anyway\n";
-  const io::Snapshot initial = io::snapshot_of(world);
-  io::write_snapshot_csv(out / "snapshots" / "start.csv", initial);
-
-  io::AtomicFile series(out / "series.csv");
-  io::AtomicFile columns(out / "columns.csv");
-  series.stream() << series_header;
-  columns.stream() << "snapshot_mm,column,id,x0_mm,y0_mm,x_mm,y_mm,ux_mm,uy_mm\n";
-  double peak = 0.0, peak_at = 0.0, max_dilation = 0.0, max_inertial = 0.0;
-  std::vector<std::pair<double, double>> ratios;  // (displacement, stress ratio)
-  std::string buffer;
-  const std::int64_t steps_before_shear = world.steps();
-  const auto shear_start = std::chrono::steady_clock::now();
-  Progress progress(options.progress, 1);
-  test.shear(
-      [&](const ShearState& s) {
-        buffer.clear();
-        append_row(buffer, s);
-        series.stream() << buffer;
-        if (s.stress_ratio > peak) {
-          peak = s.stress_ratio;
-          peak_at = s.shear_displacement;
-        }
-        max_dilation = std::max(max_dilation, s.dilation);
-        max_inertial = std::max(max_inertial, s.inertial_number);
-        ratios.emplace_back(s.shear_displacement, s.stress_ratio);
-        progress.report(s.shear_displacement / spec.shear_displacement, [&] {
-          return "shearing, " + mm_label(s.shear_displacement) + " of " + mm_label(spec.shear_displacement) + " mm";
-        });
-      },
-      [&](double u) {
-        const io::Snapshot snap = io::snapshot_of(world);
-        io::write_snapshot_csv(out / "snapshots" / ("shear-" + mm_label(u) + "mm.csv"), snap);
-        buffer.clear();
-        const auto& cols = test.columns();
-        for (std::size_t c = 0; c < cols.size(); ++c)
-          for (const std::int32_t tag : cols[c]) {
-            const auto t = static_cast<std::size_t>(tag);
-            buffer += mm_label(u);
-            buffer += ',';
-            append_number(buffer, static_cast<std::int64_t>(c + 1));
-            buffer += ',';
-            append_number(buffer, snap.id[t]);
-            for (const double v : {initial.x[t], initial.y[t], snap.x[t], snap.y[t], snap.x[t] - initial.x[t], snap.y[t] - initial.y[t]}) {
-              buffer += ',';
-              append_number(buffer, 1e3 * v);
-            }
-            buffer += '\n';
-          }
-        columns.stream() << buffer;
-      });
-  progress.finish();
-  series.commit();
-  columns.commit();
-  io::write_snapshot_csv(out / "snapshots" / "final.csv", io::snapshot_of(world));
-  const double wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const double shear_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - shear_start).count();
-
-  // Residual: the mean stress ratio over the last fifth of the shear displacement.
-  double residual = 0.0;
-  std::size_t n_residual = 0;
-  for (const auto& [u, r] : ratios)
-    if (u >= 0.8 * spec.shear_displacement) {
-      residual += r;
-      ++n_residual;
-    }
-  residual = n_residual > 0 ? residual / static_cast<double>(n_residual) : 0.0;
-  if (max_inertial > spec.quasi_static_limit)
-    std::cerr << "interphase: WARNING: the largest inertial number " << max_inertial << " exceeds quasi_static_limit = "
-              << spec.quasi_static_limit << ": the test was not quasi-static; lower shear_velocity\n";
-
-  const scene::Roughness rough = test.surface_roughness();
-  const double d50 = spec.d50();
-  nlohmann::ordered_json j;
-  j["interphase_version"] = version_string;
-  j["scene"] = source.string();
-  j["scene_type"] = "interface_shear";
-  j["model"] = Model::describe();
-  j["particles"] = world.size();
-  j["steps"] = world.steps();
-  j["preparation_steps"] = steps_before_shear;
-  j["dt_s"] = world.time_step();
-  j["wall_seconds"] = wall_seconds;
-  j["particle_steps_per_second"] =
-      wall_seconds > 0.0 ? static_cast<double>(world.size()) * static_cast<double>(world.steps()) / wall_seconds : 0.0;
-  j["shear_wall_seconds"] = shear_seconds;
-  j["threads"] = omp_get_max_threads();
-  j["peak_stress_ratio"] = peak;
-  j["shear_displacement_at_peak_mm"] = 1e3 * peak_at;
-  j["residual_stress_ratio"] = residual;
-  j["max_dilation_mm"] = 1e3 * max_dilation;
-  j["max_inertial_number"] = max_inertial;
-  j["quasi_static_limit"] = spec.quasi_static_limit;
-  j["shear_velocity_m_per_s"] = test.shear_velocity();
-  j["density_scaling"] = spec.density_scaling;
-  j["out_of_plane_thickness_m"] = spec.out_of_plane();
-  j["d50_m"] = d50;
-  j["porosity"] = prep.porosity;
-  j["target_porosity"] = spec.target_porosity;
-  j["preparation"] = {{"expansion_steps", prep.expansion_steps},
-                      {"consolidation_steps", prep.consolidation_steps},
-                      {"radius_fraction_reached", prep.radius_fraction},
-                      {"normal_stress_kpa", 1e-3 * prep.normal_stress},
-                      {"unbalanced_force_ratio", prep.unbalanced_force_ratio},
-                      {"unbalanced_force_limit", spec.unbalanced_force_limit},
-                      {"kinetic_energy_j", prep.kinetic_energy},
-                      {"converged", prep.converged}};
-  j["roughness"] = {{"rt_d50", rough.rt / d50}, {"r_max_d50", rough.r_max_l / d50}, {"rn", rough.rn}};
-  io::write_file_atomically(out / "summary.json", j.dump(2) + "\n");
-  return 0;
+/// FNV-1a of a file's bytes: a resumed run checks that its scene file has not changed.
+std::uint64_t file_fingerprint(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string() + ": cannot read the scene file");
+  std::uint64_t h = 14695981039346656037ull;
+  char c;
+  while (in.get(c)) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+  return h;
 }
+
+/// The checkpoint's header: format, scene file, its overrides and fingerprint.
+void write_checkpoint_header(StateWriter& w, const RunOptions& options) {
+  w.expect("interphase checkpoint", version_string);
+  std::string scene = fs::absolute(options.scene_file).string();
+  w(scene);
+  std::uint64_t n = options.overrides.size();
+  w(n);
+  for (const auto& o : options.overrides) w(o);
+  std::uint64_t fingerprint = file_fingerprint(options.scene_file);
+  w(fingerprint);
+}
+
+/// What the runner gathers while shearing: the outputs so far and the summary's measures.
+struct ShearRecord {
+  std::string series = series_header, columns = columns_header;
+  double peak = 0.0, peak_at = 0.0, max_dilation = 0.0, max_inertial = 0.0;
+  std::vector<std::array<double, 2>> ratios;  // (displacement, stress ratio)
+  io::Snapshot initial;
+  std::int64_t steps_before_shear = 0;
+  double seconds = 0.0;        ///< wall time of the sessions before this one
+  double shear_seconds = 0.0;  ///< of which shearing
+
+  void add(const ShearState& s) {
+    append_row(series, s);
+    if (s.stress_ratio > peak) {
+      peak = s.stress_ratio;
+      peak_at = s.shear_displacement;
+    }
+    max_dilation = std::max(max_dilation, s.dilation);
+    max_inertial = std::max(max_inertial, s.inertial_number);
+    ratios.push_back({s.shear_displacement, s.stress_ratio});
+  }
+
+  template <class Archive>
+  void serialize(Archive& a) {
+    a(series);
+    a(columns);
+    for (double* v : {&peak, &peak_at, &max_dilation, &max_inertial, &seconds, &shear_seconds}) a(*v);
+    a(ratios);
+    a(initial.time);
+    a(initial.step);
+    a(initial.id);
+    for (auto* v : {&initial.x, &initial.y, &initial.radius, &initial.rotation, &initial.vx, &initial.vy, &initial.omega}) a(*v);
+    a(steps_before_shear);
+  }
+};
+
+/// Rows of columns.csv at one snapshot: each column's particles, where they started shearing
+/// and where they are.
+void append_columns(std::string& out, double u, const std::vector<std::vector<std::int32_t>>& cols,
+                    const io::Snapshot& initial, const io::Snapshot& now) {
+  for (std::size_t c = 0; c < cols.size(); ++c)
+    for (const std::int32_t tag : cols[c]) {
+      const auto t = static_cast<std::size_t>(tag);
+      out += mm_label(u);
+      out += ',';
+      append_number(out, static_cast<std::int64_t>(c + 1));
+      out += ',';
+      append_number(out, now.id[t]);
+      for (const double v : {initial.x[t], initial.y[t], now.x[t], now.y[t], now.x[t] - initial.x[t], now.y[t] - initial.y[t]}) {
+        out += ',';
+        append_number(out, 1e3 * v);
+      }
+      out += '\n';
+    }
+}
+
+/// The surface profile at the start of shearing (the lower boundary then moves left).
+std::string surface_csv(const scene::Profile& p) {
+  std::string out = "x_m,y_m\n";
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    append_number(out, p.x[k]);
+    out += ',';
+    append_number(out, p.y[k]);
+    out += '\n';
+  }
+  return out;
+}
+
+/// One interface shear run, fresh or resumed from a checkpoint.
+template <class Model>
+class ShearRun {
+ public:
+  ShearRun(const fs::path& source, const InterfaceShearSpec& spec, const RunOptions& options)
+      : source_(source), spec_(spec), options_(options), out_(options.out_dir) {
+    try {
+      test_.emplace(spec);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(source.string() + ": interface_shear: " + e.what());
+    } catch (const std::runtime_error& e) {
+      throw InputError(source.string() + ": interface_shear: " + e.what());
+    }
+  }
+
+  /// Continues from the rest of a checkpoint whose header the caller has read.
+  void restore(StateReader& r) {
+    record_.serialize(r);
+    test_->serialize(r);
+    if (!r.done()) throw StateError("checkpoint: trailing bytes");
+    resumed_ = true;
+  }
+
+  int run() {
+    fs::create_directories(out_ / "snapshots");
+    auto& test = *test_;
+    auto& world = test.world();
+    if (!resumed_) {
+      Progress progress(options_.progress, 1);
+      test.prepare([&](const char* stage, double fraction) {
+        progress.report(fraction, [&] { return std::string(stage) + ", step " + std::to_string(world.steps()); });
+      });
+      progress.finish();
+      const scene::PreparationReport prep = test.preparation();
+      if (!prep.converged)
+        std::cerr << "interphase: warning: consolidation did not settle within " << spec_.max_preparation_steps
+                  << " steps (unbalanced force ratio " << prep.unbalanced_force_ratio << ", limit "
+                  << spec_.unbalanced_force_limit << "); shearing anyway\n";
+      record_.initial = io::snapshot_of(world);
+      record_.steps_before_shear = world.steps();
+      io::write_snapshot_csv(out_ / "snapshots" / "start.csv", record_.initial);
+      io::write_file_atomically(out_ / "surface.csv", surface_csv(test.surface()));
+      write_checkpoint();
+    }
+
+    // From here on an interrupt stops at the next row with a checkpoint; during preparation it
+    // ends the process at once (preparation is deterministic, so a rerun gives the same sample).
+    InterruptGuard guard;
+    const auto shear_start = clock::now();
+    auto last_checkpoint = shear_start;
+    bool stopped = false;
+    Progress progress(options_.progress, 1);
+    const double done_before = test.shear_displacement();
+    test.shear(
+        [&](const ShearState& s) {
+          record_.add(s);
+          progress.report((s.shear_displacement - done_before) / (spec_.shear_displacement - done_before), [&] {
+            return "shearing, " + mm_label(s.shear_displacement) + " of " + mm_label(spec_.shear_displacement) + " mm";
+          });
+        },
+        [&](double u) {
+          const io::Snapshot snap = io::snapshot_of(world);
+          io::write_snapshot_csv(out_ / "snapshots" / ("shear-" + mm_label(u) + "mm.csv"), snap);
+          append_columns(record_.columns, u, test.columns(), record_.initial, snap);
+        },
+        [&] {
+          const auto now = clock::now();
+          const bool due = spec_.checkpoint_minutes > 0.0 && seconds(now - last_checkpoint) >= 60.0 * spec_.checkpoint_minutes;
+          stopped = interrupt_requested != 0 ||
+                    (options_.stop_at && test.shear_displacement() >= *options_.stop_at - 1e-15 && !test.finished());
+          if (due || stopped) {
+            record_.shear_seconds += seconds(now - shear_start);
+            record_.seconds += seconds(now - session_start_);
+            write_checkpoint();
+            record_.shear_seconds -= seconds(now - shear_start);
+            record_.seconds -= seconds(now - session_start_);
+            last_checkpoint = now;
+          }
+          return stopped;
+        });
+    progress.finish();
+    io::write_file_atomically(out_ / "series.csv", record_.series);
+    io::write_file_atomically(out_ / "columns.csv", record_.columns);
+    if (stopped) {
+      std::cerr << "interphase: " << (interrupt_requested ? "interrupted" : "stopped") << " at "
+                << mm_label(test.shear_displacement()) << " mm of shear; the outputs so far and "
+                << (out_ / checkpoint_name).string() << " are written; finish with: interphase run --resume "
+                << out_.string() << "\n";
+      return interrupt_requested ? exit_interrupted : 0;
+    }
+    io::write_snapshot_csv(out_ / "snapshots" / "final.csv", io::snapshot_of(world));
+    record_.shear_seconds += seconds(clock::now() - shear_start);
+    record_.seconds += seconds(clock::now() - session_start_);
+    write_summary();
+    fs::remove(out_ / checkpoint_name);
+    analyse_bands();
+    if (options_.figures) draw_run_figures(out_, std::cout);
+    return 0;
+  }
+
+ private:
+  using clock = std::chrono::steady_clock;
+  static double seconds(clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+  /// `interphase bands` on the finished run: strain grids of both methods at every snapshot,
+  /// the band measures and orientations, and shear_band_thickness_d50 in summary.json. A run
+  /// too short for them (no snapshot past the peak, say) keeps its data and says why.
+  void analyse_bands() {
+    BandsArgs args;
+    args.run_dir = out_.string();
+    args.no_plots = !options_.figures;
+    std::ostringstream report;
+    try {
+      run_bands(args, report);
+      std::cout << report.str();
+    } catch (const InputError& e) {
+      std::cerr << "interphase: warning: shear band measures not computed: " << e.what() << "\n";
+    }
+  }
+
+  void write_checkpoint() {
+    StateWriter w;
+    write_checkpoint_header(w, options_);
+    record_.serialize(w);
+    test_->serialize(w);
+    io::write_file_atomically(out_ / checkpoint_name, w.bytes());
+  }
+
+  void write_summary() {
+    const auto& test = *test_;
+    const auto& world = test.world();
+    const scene::PreparationReport& prep = test.preparation();
+    // Residual: the mean stress ratio over the last fifth of the shear displacement.
+    double residual = 0.0;
+    std::size_t n_residual = 0;
+    for (const auto& [u, r] : record_.ratios)
+      if (u >= 0.8 * spec_.shear_displacement) {
+        residual += r;
+        ++n_residual;
+      }
+    residual = n_residual > 0 ? residual / static_cast<double>(n_residual) : 0.0;
+    if (record_.max_inertial > spec_.quasi_static_limit)
+      std::cerr << "interphase: WARNING: the largest inertial number " << record_.max_inertial
+                << " exceeds quasi_static_limit = " << spec_.quasi_static_limit
+                << ": the test was not quasi-static; lower shear_velocity\n";
+
+    const scene::Roughness rough = test.surface_roughness();
+    const double d50 = spec_.d50();
+    const double steps = static_cast<double>(world.steps());
+    const double shear_steps = steps - static_cast<double>(record_.steps_before_shear);
+    nlohmann::ordered_json j;
+    j["interphase_version"] = version_string;
+    j["scene"] = source_.string();
+    j["scene_type"] = "interface_shear";
+    j["model"] = Model::describe();
+    j["particles"] = world.size();
+    j["steps"] = world.steps();
+    j["preparation_steps"] = record_.steps_before_shear;
+    j["dt_s"] = world.time_step();
+    j["rayleigh_dt_s"] = world.rayleigh_step();
+    j["wall_seconds"] = record_.seconds;
+    j["particle_steps_per_second"] =
+        record_.seconds > 0.0 ? static_cast<double>(world.size()) * steps / record_.seconds : 0.0;
+    j["shear_wall_seconds"] = record_.shear_seconds;
+    j["shear_particle_steps_per_second"] =
+        record_.shear_seconds > 0.0 ? static_cast<double>(world.size()) * shear_steps / record_.shear_seconds : 0.0;
+    j["threads"] = omp_get_max_threads();
+    j["resumed"] = resumed_;
+    j["peak_stress_ratio"] = record_.peak;
+    j["shear_displacement_at_peak_mm"] = 1e3 * record_.peak_at;
+    j["residual_stress_ratio"] = residual;
+    j["max_dilation_mm"] = 1e3 * record_.max_dilation;
+    j["max_inertial_number"] = record_.max_inertial;
+    j["quasi_static_limit"] = spec_.quasi_static_limit;
+    j["shear_velocity_m_per_s"] = test.shear_velocity();
+    j["density_scaling"] = spec_.density_scaling;
+    j["out_of_plane_thickness_m"] = spec_.out_of_plane();
+    j["d50_m"] = d50;
+    j["box"] = {{"length_m", spec_.length}, {"height_m", spec_.height}, {"dead_zone_m", spec_.dead_zone}};
+    j["sample_height_m"] = test.top_at_start();
+    const auto& sy = test.surface().y;
+    j["surface_top_m"] = sy.empty() ? 0.0 : *std::max_element(sy.begin(), sy.end());
+    std::vector<double> snapshots_mm;
+    for (const double u : spec_.snapshot_displacements) snapshots_mm.push_back(1e3 * u);
+    j["snapshots_mm"] = snapshots_mm;
+    j["porosity"] = prep.porosity;
+    j["target_porosity"] = spec_.target_porosity;
+    j["preparation"] = {{"expansion_steps", prep.expansion_steps},
+                        {"consolidation_steps", prep.consolidation_steps},
+                        {"radius_fraction_reached", prep.radius_fraction},
+                        {"normal_stress_kpa", 1e-3 * prep.normal_stress},
+                        {"unbalanced_force_ratio", prep.unbalanced_force_ratio},
+                        {"unbalanced_force_limit", spec_.unbalanced_force_limit},
+                        {"kinetic_energy_j", prep.kinetic_energy},
+                        {"converged", prep.converged}};
+    j["roughness"] = {{"rt_d50", rough.rt / d50}, {"r_max_d50", rough.r_max_l / d50}, {"rn", rough.rn}};
+    io::write_file_atomically(out_ / "summary.json", j.dump(2) + "\n");
+  }
+
+  fs::path source_;
+  InterfaceShearSpec spec_;
+  RunOptions options_;
+  fs::path out_;
+  std::optional<InterfaceShearTest<Model>> test_;
+  ShearRecord record_;
+  bool resumed_ = false;
+  clock::time_point session_start_ = clock::now();
+};
 
 }  // namespace
 
 int run_interface_shear(const scene::SceneSpec& spec, const RunOptions& options) {
   if (options.threads > 0) omp_set_num_threads(options.threads);
   const InterfaceShearSpec& s = *spec.interface_shear;
-  return s.rolling ? run_test<FullModel>(spec.source, s, options) : run_test<NoRollingModel>(spec.source, s, options);
+  RunOptions o = options;
+  if (o.scene_file.empty()) o.scene_file = spec.source;
+  if (s.rolling) return ShearRun<FullModel>(spec.source, s, o).run();
+  return ShearRun<NoRollingModel>(spec.source, s, o).run();
+}
+
+int resume_interface_shear(const fs::path& dir, RunOptions options) {
+  if (options.threads > 0) omp_set_num_threads(options.threads);
+  const fs::path file = dir / checkpoint_name;
+  std::ifstream in(file, std::ios::binary);
+  if (!in) {
+    if (fs::exists(dir / "summary.json"))
+      throw InputError(dir.string() + ": the run has finished (summary.json is there, no checkpoint): nothing to resume");
+    throw InputError(file.string() + ": no checkpoint to resume from");
+  }
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  const std::string bytes = buffer.str();
+  try {
+    StateReader r(bytes);
+    r.expect("interphase checkpoint", version_string);
+    std::string scene;
+    r(scene);
+    std::uint64_t n = 0;
+    r(n);
+    if (n > 10000) throw StateError("checkpoint: corrupt header");
+    options.overrides.assign(static_cast<std::size_t>(n), {});
+    for (auto& o : options.overrides) r(o);
+    std::uint64_t fingerprint = 0;
+    r(fingerprint);
+    options.scene_file = scene;
+    options.out_dir = dir;
+    if (!fs::exists(scene)) throw InputError(file.string() + ": the run's scene file " + scene + " is gone");
+    if (file_fingerprint(scene) != fingerprint)
+      throw InputError(file.string() + ": the scene file " + scene + " has changed since the run began; resuming would mix two scenes");
+    const scene::SceneSpec spec = load_scene(scene, options.overrides);
+    if (!spec.interface_shear) throw InputError(file.string() + ": the checkpoint's scene is not an interface shear test");
+    const InterfaceShearSpec& s = *spec.interface_shear;
+    auto resume = [&](auto run) {
+      run.restore(r);
+      return run.run();
+    };
+    if (s.rolling) return resume(ShearRun<FullModel>(spec.source, s, options));
+    return resume(ShearRun<NoRollingModel>(spec.source, s, options));
+  } catch (const StateError& e) {
+    throw InputError(file.string() + ": " + e.what());
+  }
 }
 
 }  // namespace interphase::cli

@@ -2,6 +2,9 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "interphase/core/scene/scene_spec.hpp"
 
@@ -11,6 +14,12 @@ struct RunOptions {
   std::filesystem::path out_dir = "out";
   int threads = 0;  ///< 0 = OpenMP's default
   bool progress = true;  ///< progress line on stderr for runs longer than a few seconds
+  bool figures = true;   ///< draw DIR/figures/ with tools/plot (interface shear runs)
+  /// Interface shear: stop at this shear displacement (m), writing a checkpoint to resume from.
+  std::optional<double> stop_at;
+  /// The scene file and overrides as given, so a checkpoint can find them again.
+  std::filesystem::path scene_file;
+  std::vector<std::string> overrides;
 };
 
 /// Builds the world, runs it and writes DIR/summary.json, DIR/trajectory.csv and
@@ -19,6 +28,14 @@ struct RunOptions {
 int run_scene(const scene::SceneSpec& spec, const RunOptions& options);
 
 /// The same for an interface shear test (spec.interface_shear is set): run_scene calls it.
+/// It writes DIR/checkpoint.bin at the end of preparation, every checkpoint_minutes while
+/// shearing, at --stop-at and on SIGINT/SIGTERM (exit status 130), and removes it once the
+/// run has finished.
 int run_interface_shear(const scene::SceneSpec& spec, const RunOptions& options);
+
+/// `interphase run --resume DIR`: finishes the interrupted interface shear run in DIR from its
+/// checkpoint, with the same results as an uninterrupted run. The scene file must be where it
+/// was and unchanged (InputError otherwise).
+int resume_interface_shear(const std::filesystem::path& dir, RunOptions options);
 
 }  // namespace interphase::cli

@@ -841,10 +841,11 @@ void check_friction_coverage(const Ctx& c, const SceneSpec& spec,
 // ---- [interface_shear] ----------------------------------------------------------------------
 
 constexpr std::array<std::string_view, 1> interface_top_keys{"interface_shear"};
-constexpr std::array<std::string_view, 20> interface_keys{
+constexpr std::array<std::string_view, 21> interface_keys{
     "length", "height", "dead_zone", "normal_stress", "shear_velocity", "target_inertial_number",
     "quasi_static_limit", "shear_displacement", "snapshots", "columns", "column_width_d50", "density_scaling",
-    "thickness", "safety", "output_interval", "surface", "sample", "material", "contact", "preparation"};
+    "thickness", "safety", "output_interval", "checkpoint_minutes", "surface", "sample", "material", "contact",
+    "preparation"};
 constexpr std::array<std::string_view, 11> surface_keys{
     "kind", "rt_d50", "sw_d50", "sr_d50", "apex", "height_spread", "width_spread", "spacing_spread", "skew", "seed", "profile"};
 constexpr std::array<std::string_view, 4> sample_keys{"d_min", "d_max", "seed", "porosity"};
@@ -852,9 +853,9 @@ constexpr std::array<std::string_view, 3> is_material_keys{"density", "shear_mod
 constexpr std::array<std::string_view, 8> contact_keys{
     "rolling", "friction_particles", "friction_boundary", "friction_dead_zone", "friction_preparation",
     "rolling_friction", "damping_normal", "damping_tangential"};
-constexpr std::array<std::string_view, 6> preparation_keys{
-    "initial_radius_fraction", "growth_per_step", "expansion_stress_factor", "consolidation_tolerance",
-    "unbalanced_force_limit", "max_steps"};
+constexpr std::array<std::string_view, 9> preparation_keys{
+    "initial_radius_fraction", "growth_per_step", "jamming_stress_fraction", "inertial_number",
+    "expected_porosity", "expansion_stress_factor", "consolidation_tolerance", "unbalanced_force_limit", "max_steps"};
 constexpr std::array<Choice<scene::SurfaceKind>, 3> surface_kinds{{{"regular", scene::SurfaceKind::regular},
                                                                    {"irregular", scene::SurfaceKind::irregular},
                                                                    {"measured", scene::SurfaceKind::measured}}};
@@ -920,6 +921,7 @@ scene::InterfaceShearSpec read_interface_shear(const Ctx& c, const toml::table& 
   num(t, "thickness", s.thickness, non_negative);
   num(t, "safety", s.safety, zero_to_one);
   num(t, "output_interval", s.output_interval, positive);
+  num(t, "checkpoint_minutes", s.checkpoint_minutes, non_negative);
 
   const Table sf = t.table("surface", surface_keys);
   s.surface.kind = sf.opt("kind", sf.choice(surface_kinds)).value_or(s.surface.kind);
@@ -964,6 +966,9 @@ scene::InterfaceShearSpec read_interface_shear(const Ctx& c, const toml::table& 
   const Table pr = t.table("preparation", preparation_keys);
   num(pr, "initial_radius_fraction", s.initial_radius_fraction, {0.0, 1.0, true, false});
   num(pr, "growth_per_step", s.growth_per_step, positive);
+  num(pr, "jamming_stress_fraction", s.jamming_stress_fraction, unit_open);
+  num(pr, "inertial_number", s.preparation_inertial_number, positive);
+  num(pr, "expected_porosity", s.expected_porosity, unit_open);
   num(pr, "expansion_stress_factor", s.expansion_stress_factor, {1.0, inf, false, false});
   num(pr, "consolidation_tolerance", s.consolidation_tolerance, positive);
   num(pr, "unbalanced_force_limit", s.unbalanced_force_limit, positive);
