@@ -112,7 +112,9 @@ class InterfaceShearTest {
     }
     const double t_p = spec_.d50() * std::sqrt(spec_.density * spec_.density_scaling / spec_.normal_stress);
     const double slow = spec_.preparation_inertial_number * world_.time_step() / t_p;
-    const double cap = 2.0 * spec_.preparation_inertial_number / spec_.quasi_static_limit;
+    // Growing at `slow`, the sample rises at 2 H slow / dt = 2 H I / t_p (its area grows as r^2
+    // in a box of fixed length); the servo may move at four times that.
+    const double cap = 8.0 * spec_.preparation_inertial_number / spec_.quasi_static_limit;
     for (; s < budget && fraction < 1.0; ++s) {
       grow(slow);
       servo(cap);

@@ -1,6 +1,7 @@
 // Scene builders: rough surfaces and their roughness numbers, and the interface shear box.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include <interphase/core/scene/interface_shear.hpp>
@@ -116,13 +117,40 @@ TEST_CASE("After preparation the servo holds the normal stress within 2 %", "[sc
   s.length = 0.016;
   s.height = 0.008;
   s.dead_zone = 0.003;
-  s.max_preparation_steps = 150000;
   InterfaceShearTest<FullModel> test(s);
   test.prepare([](const char*, double) {});
   const PreparationReport& p = test.preparation();
   INFO("porosity " << p.porosity << ", radius fraction " << p.radius_fraction << ", unbalanced force ratio "
                    << p.unbalanced_force_ratio << ", steps " << p.expansion_steps << " + " << p.consolidation_steps);
   CHECK_THAT(p.normal_stress, WithinRel(s.normal_stress, 0.02));
-  CHECK(p.radius_fraction > 0.9);
+  CHECK(p.converged);
+  CHECK(p.radius_fraction == 1.0);  // the grains reach their requested sizes
   CHECK(p.porosity < 0.25);
+  // Held, not only reached: the stress stays within 2 % over the next 20 000 steps.
+  test.shear([&](const ShearState& st) { CHECK_THAT(st.normal_stress, WithinRel(s.normal_stress, 0.02)); }, [](double) {},
+             [&] { return test.shear_displacement() > 2.0e-5; });
+}
+
+TEST_CASE("A smooth surface mobilises a clearly lower peak stress ratio than a rough one", "[scene][interface][slow]") {
+  // R_t/D50 = 0.1 against Simulation A's R_t/D50 = 1 (S_w/D50 = 2), in a small box sheared
+  // 0.4 mm: the rough surface interlocks with the grains, the smooth one lets them slide and
+  // roll.
+  auto peak_ratio = [](double rt_d50) {
+    InterfaceShearSpec s;
+    s.length = 0.024;
+    s.height = 0.008;
+    s.dead_zone = 0.003;
+    s.surface.rt_d50 = rt_d50;
+    s.shear_displacement = 0.4e-3;
+    s.snapshot_displacements.clear();
+    InterfaceShearTest<FullModel> test(s);
+    test.prepare([](const char*, double) {});
+    double peak = 0.0;
+    test.shear([&](const ShearState& st) { peak = std::max(peak, st.stress_ratio); }, [](double) {});
+    return peak;
+  };
+  const double smooth = peak_ratio(0.1), rough = peak_ratio(1.0);
+  INFO("peak stress ratio: smooth " << smooth << ", rough " << rough);
+  CHECK(smooth < 0.7 * rough);
+  CHECK(smooth > 0.0);
 }

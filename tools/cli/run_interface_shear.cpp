@@ -206,6 +206,10 @@ class ShearRun {
       });
       progress.finish();
       const scene::PreparationReport prep = test.preparation();
+      if (prep.radius_fraction < 1.0)
+        std::cerr << "interphase: WARNING: the grains stopped growing at " << prep.radius_fraction
+                  << " of their size (the wall stress reached expansion_stress_factor times the target); the sample is "
+                     "finer than asked\n";
       if (!prep.converged)
         std::cerr << "interphase: warning: consolidation did not settle within " << spec_.max_preparation_steps
                   << " steps (unbalanced force ratio " << prep.unbalanced_force_ratio << ", limit "

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Writes demo-particles.csv: 308 disks (diameters uniform in 0.5-1.0 mm, seed 2026) on a
-loose square grid above the saw-tooth floor of demo.toml. Rerun to regenerate the file."""
+"""Writes settling-particles.csv: 308 disks (diameters uniform in 0.5-1.0 mm, seed 2026) on a
+loose square grid above the saw-tooth floor of settling.toml. Rerun to regenerate the file."""
 import random
 
 random.seed(2026)
@@ -13,5 +13,5 @@ for j in range(11):
         y = 2.0e-3 + j * 1.05e-3
         rows.append(f"{pid},{x:.6e},{y:.6e},{r:.6e},sand")
         pid += 1
-with open("demo-particles.csv", "w") as f:
+with open("settling-particles.csv", "w") as f:
     f.write("\n".join(rows) + "\n")
