@@ -294,3 +294,39 @@ TEST_CASE("A restored state continues bit for bit; a damaged one is refused", "[
   auto no_rolling = make_world<NoRollingModel>(quartz());
   CHECK_THROWS_WITH(no_rolling.restore_state(state), Catch::Matchers::Contains("model"));
 }
+
+TEST_CASE("A stuck contact limits the step near 1.07 sqrt(m/k_t), not 2 sqrt(m/k_t)", "[engine][stability]") {
+  // A sphere resting on a floor with friction high enough to stay stuck, nudged sideways: the
+  // tangential spring then drives the centre and the spin together (inverse mass 3.5/m).
+  // Friction 10 keeps it stuck while the force grows.
+  // Undamped, at 0.9 of the tangential critical step the nudge stays bounded; at 1.1 it grows
+  // until the contact slides. The undamped normal mode is stable at both (its limit is higher).
+  const double r = 0.5e-3, g = 9.81, nudge = 1e-6;  // m/s: far below what slides at friction 10
+  auto excursion = [&](double fraction) {
+    auto w = make_world<NoRollingModel>(quartz(), 10.0, 0.0, 0.0, 0.0);
+    const PairParams p = w.pair_table()(0, 0);
+    const double m = mass_properties(MassModel::sphere, r, quartz().density).mass;
+    const double d0 = hertz_overlap_at_force(m * g, p.e_star, r);
+    w.add_particle(1, 0.0, r - d0, r, 0, nudge, 0.0, 0.0);
+    w.add_wall(Wall::polyline("floor", {-0.01, 0.01}, {0.0, 0.0}, 0));
+    w.set_gravity(0.0, -g);
+    w.set_time_step(1e-12);
+    w.initialise();
+    const ModeSteps modes = w.current_mode_steps();
+    REQUIRE(modes.tangential < modes.normal);
+    const double k_t = MindlinTangential::stiffness(p, std::sqrt(r * d0));
+    CHECK_THAT(modes.tangential, WithinRel(2.0 / std::sqrt(3.5 * k_t / m), 0.01));
+    w.set_time_step(fraction * modes.tangential);
+    const double omega = std::sqrt(3.5 * k_t / m);
+    double worst = 0.0;
+    for (int s = 0; s < 400; ++s) {
+      w.step();
+      if (s >= 200) worst = std::max(worst, std::abs(w.walls()[0].fx));
+    }
+    // The tangential force, in units of the continuous oscillation's amplitude (the sphere may
+    // also roll freely, which moves its centre but loads no spring).
+    return worst / (k_t * nudge / omega);
+  };
+  CHECK(excursion(0.9) < 3.0);
+  CHECK(excursion(1.1) > 20.0);
+}

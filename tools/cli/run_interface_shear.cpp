@@ -8,6 +8,7 @@
 #include <csignal>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -41,6 +42,9 @@ constexpr const char* series_header =
     "dilation_mm,top_wall_y_mm,kinetic_energy_j,unbalanced_force_ratio,coordination_number,inertial_number\n";
 constexpr const char* columns_header = "snapshot_mm,column,id,x0_mm,y0_mm,x_mm,y_mm,ux_mm,uy_mm\n";
 constexpr const char* checkpoint_name = "checkpoint.bin";
+/// Raise whenever what a checkpoint holds changes: an older checkpoint is then refused by name
+/// instead of being misread.
+constexpr const char* checkpoint_format = "interface shear checkpoint, layout 2";
 constexpr int exit_interrupted = 130;
 
 // SIGINT and SIGTERM ask the shear loop to stop at the next row and write a checkpoint.
@@ -95,7 +99,7 @@ std::uint64_t file_fingerprint(const fs::path& file) {
 
 /// The checkpoint's header: format, scene file, its overrides and fingerprint.
 void write_checkpoint_header(StateWriter& w, const RunOptions& options) {
-  w.expect("interphase checkpoint", version_string);
+  w.expect("interphase checkpoint", checkpoint_format);
   std::string scene = fs::absolute(options.scene_file).string();
   w(scene);
   std::uint64_t n = options.overrides.size();
@@ -109,6 +113,8 @@ void write_checkpoint_header(StateWriter& w, const RunOptions& options) {
 struct ShearRecord {
   std::string series = series_header, columns = columns_header;
   double peak = 0.0, peak_at = 0.0, max_dilation = 0.0, max_inertial = 0.0;
+  double smallest_critical = std::numeric_limits<double>::infinity();  ///< of the contacts, s
+  bool stiffness_warned = false;
   std::vector<std::array<double, 2>> ratios;  // (displacement, stress ratio)
   io::Snapshot initial;
   std::int64_t steps_before_shear = 0;
@@ -130,7 +136,8 @@ struct ShearRecord {
   void serialize(Archive& a) {
     a(series);
     a(columns);
-    for (double* v : {&peak, &peak_at, &max_dilation, &max_inertial, &seconds, &shear_seconds}) a(*v);
+    for (double* v : {&peak, &peak_at, &max_dilation, &max_inertial, &smallest_critical, &seconds, &shear_seconds}) a(*v);
+    a(stiffness_warned);
     a(ratios);
     a(initial.time);
     a(initial.step);
@@ -242,6 +249,7 @@ class ShearRun {
           append_columns(record_.columns, u, test.columns(), record_.initial, snap);
         },
         [&] {
+          monitor_stiffness();
           const auto now = clock::now();
           const bool due = spec_.checkpoint_minutes > 0.0 && seconds(now - last_checkpoint) >= 60.0 * spec_.checkpoint_minutes;
           stopped = interrupt_requested != 0 ||
@@ -279,6 +287,22 @@ class ShearRun {
  private:
   using clock = std::chrono::steady_clock;
   static double seconds(clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+  /// The stiffness monitor, at every row: the health check (a NaN or a runaway overlap stops
+  /// the run with exit status 3; the last checkpoint stays), and a warning when the current
+  /// contacts' critical step has shrunk so far that dt exceeds `safety` of it by half again.
+  void monitor_stiffness() {
+    const auto& world = test_->world();
+    world.check_health();
+    const double now = world.current_mode_steps().critical();
+    record_.smallest_critical = std::min(record_.smallest_critical, now);
+    if (!record_.stiffness_warned && std::isfinite(now) && world.time_step() > 1.5 * spec_.safety * now) {
+      record_.stiffness_warned = true;
+      std::cerr << "\ninterphase: warning: step " << world.steps() << ": the contacts are stiffer than planned; dt = "
+                << world.time_step() << " s is " << world.time_step() / now << " of the current critical step " << now
+                << " s (planned: " << spec_.safety << "); lower interface_shear.safety\n";
+    }
+  }
 
   /// `interphase bands` on the finished run: strain grids of both methods at every snapshot,
   /// the band measures and orientations, and shear_band_thickness_d50 in summary.json. A run
@@ -336,6 +360,8 @@ class ShearRun {
     j["preparation_steps"] = record_.steps_before_shear;
     j["dt_s"] = world.time_step();
     j["rayleigh_dt_s"] = world.rayleigh_step();
+    j["smallest_critical_step_s"] =
+        std::isfinite(record_.smallest_critical) ? nlohmann::json(record_.smallest_critical) : nlohmann::json(nullptr);
     j["wall_seconds"] = record_.seconds;
     j["particle_steps_per_second"] =
         record_.seconds > 0.0 ? static_cast<double>(world.size()) * steps / record_.seconds : 0.0;
@@ -410,7 +436,7 @@ int resume_interface_shear(const fs::path& dir, RunOptions options) {
   const std::string bytes = buffer.str();
   try {
     StateReader r(bytes);
-    r.expect("interphase checkpoint", version_string);
+    r.expect("interphase checkpoint", checkpoint_format);
     std::string scene;
     r(scene);
     std::uint64_t n = 0;
