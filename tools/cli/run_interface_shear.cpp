@@ -225,7 +225,7 @@ class ShearRun {
       record_.steps_before_shear = world.steps();
       io::write_snapshot_csv(out_ / "snapshots" / "start.csv", record_.initial);
       io::write_file_atomically(out_ / "surface.csv", surface_csv(test.surface()));
-      write_checkpoint();
+      write_checkpoint(0.0);
     }
 
     // From here on an interrupt stops at the next row with a checkpoint; during preparation it
@@ -255,11 +255,7 @@ class ShearRun {
           stopped = interrupt_requested != 0 ||
                     (options_.stop_at && test.shear_displacement() >= *options_.stop_at - 1e-15 && !test.finished());
           if (due || stopped) {
-            record_.shear_seconds += seconds(now - shear_start);
-            record_.seconds += seconds(now - session_start_);
-            write_checkpoint();
-            record_.shear_seconds -= seconds(now - shear_start);
-            record_.seconds -= seconds(now - session_start_);
+            write_checkpoint(seconds(now - shear_start));
             last_checkpoint = now;
           }
           return stopped;
@@ -320,10 +316,14 @@ class ShearRun {
     }
   }
 
-  void write_checkpoint() {
+  /// The checkpoint, its clock including this session so far (`sheared` seconds of shearing).
+  void write_checkpoint(double sheared) {
+    ShearRecord record = record_;
+    record.seconds += seconds(clock::now() - session_start_);
+    record.shear_seconds += sheared;
     StateWriter w;
     write_checkpoint_header(w, options_);
-    record_.serialize(w);
+    record.serialize(w);
     test_->serialize(w);
     io::write_file_atomically(out_ / checkpoint_name, w.bytes());
   }

@@ -2,6 +2,7 @@
 // the umbrella header alone, and drops one sphere onto a wall with the engine.
 #include <interphase/interphase.hpp>
 
+#include <cstdint>
 #include <cstdio>
 #include <string_view>
 
@@ -20,7 +21,8 @@ int main() {
   world.add_wall(Wall::polyline("floor", {-0.01, 0.01}, {0.0, 0.0}, 0));
   world.set_gravity(0.0, -9.81);
   world.set_time_step(0.2 * world.mode_steps_at_force(world.estimated_working_force()).critical());
-  world.run(20000);
+  // 20 ms: the fall from 1 mm, the bounces and settling (the step is a fraction of a microsecond).
+  world.run(static_cast<std::int64_t>(0.02 / world.time_step()));
   const double y = world.particles().get<field::Y>()[0];
   std::printf("a sphere dropped onto a wall is at y = %g m after %lld steps\n", y,
               static_cast<long long>(world.steps()));
