@@ -256,13 +256,13 @@ class ShearRun {
                     (options_.stop_at && test.shear_displacement() >= *options_.stop_at - 1e-15 && !test.finished());
           if (due || stopped) {
             write_checkpoint(seconds(now - shear_start));
+            write_series();  // the rows so far, to look at while the run goes on
             last_checkpoint = now;
           }
           return stopped;
         });
     progress.finish();
-    io::write_file_atomically(out_ / "series.csv", record_.series);
-    io::write_file_atomically(out_ / "columns.csv", record_.columns);
+    write_series();
     if (stopped) {
       std::cerr << "interphase: " << (interrupt_requested ? "interrupted" : "stopped") << " at "
                 << mm_label(test.shear_displacement()) << " mm of shear; the outputs so far and "
@@ -314,6 +314,11 @@ class ShearRun {
     } catch (const InputError& e) {
       std::cerr << "interphase: warning: shear band measures not computed: " << e.what() << "\n";
     }
+  }
+
+  void write_series() const {
+    io::write_file_atomically(out_ / "series.csv", record_.series);
+    io::write_file_atomically(out_ / "columns.csv", record_.columns);
   }
 
   /// The checkpoint, its clock including this session so far (`sheared` seconds of shearing).
