@@ -78,10 +78,12 @@ class InterfaceShearTest {
 
   /// Preparation, in four stages, all but the last with reduced friction (friction_preparation)
   /// so that the grains slide into a dense packing:
-  ///  1. radius expansion in the closed box at growth_per_step until the grains jam (the mean
-  ///     wall stress reaches jamming_stress_fraction of the target);
+  ///  1. radius expansion at growth_per_step in a box tall enough for the grains to stay loose
+  ///     at full size (growth_height()), until they reach it or jam (the mean wall stress
+  ///     reaches jamming_stress_fraction of the target);
   ///  2. growth to full size at a quasi-static rate (preparation_inertial_number) with the top
-  ///     wall under the servo, which rises as the grains grow;
+  ///     wall under the servo, which rises as the grains grow; the growth slows while the mean
+  ///     wall stress exceeds the target and pauses at twice it;
   ///  3. consolidation under the servo until stress and unbalanced force settle;
   ///  4. the shearing friction switched on and consolidation again.
   /// The grains end at their requested sizes. A 2D packing of disks cannot reach the paper's
@@ -376,9 +378,18 @@ class InterfaceShearTest {
     // The top wall spans the box and a little more; the side walls rise well above it and stop
     // a small gap above the dead zones, which slide beneath them.
     const double gap = 0.05 * s.d_min;
-    world_.add_wall(Wall::polyline("top", {-s.d_max, s.length + s.d_max}, {s.height, s.height}, boundary));
+    world_.add_wall(Wall::polyline("top", {-s.d_max, s.length + s.d_max}, {growth_height(), growth_height()}, boundary));
     world_.add_wall(Wall::polyline("left", {0.0, 0.0}, {3.0 * s.height, gap}, boundary));
     world_.add_wall(Wall::polyline("right", {s.length, s.length}, {gap, 3.0 * s.height}, boundary));
+  }
+
+  /// The box height the grains are placed and grown in: tall enough that at full size they
+  /// fill it at growth_porosity, loose enough not to jam, so growing them stores no stress
+  /// (in a box of the sample's height the side walls would take the growth too and lock in a
+  /// lateral stress near the passive limit); the servo then brings the top wall down.
+  [[nodiscard]] double growth_height() const {
+    const double fill = 1.0 - std::max(spec_.target_porosity, spec_.expected_porosity);
+    return spec_.height * fill / (1.0 - std::max(spec_.growth_porosity, 1.0 - fill));
   }
 
   /// The area under the surface profile (between the dead zones, above y = 0).
@@ -403,7 +414,7 @@ class InterfaceShearTest {
     std::sort(radii.begin(), radii.end(), std::greater<>());  // large first: they are the hard ones to fit
     const double rmax = radii.empty() ? 0.0 : radii.front();
     const double cell = 2.0 * rmax;
-    const auto nx = static_cast<std::size_t>(s.length / cell) + 1, ny = static_cast<std::size_t>(s.height / cell) + 1;
+    const auto nx = static_cast<std::size_t>(s.length / cell) + 1, ny = static_cast<std::size_t>(growth_height() / cell) + 1;
     std::vector<std::vector<std::size_t>> grid(nx * ny);
     std::vector<double> px, py;
     const double ymin = *std::max_element(surface_.y.begin(), surface_.y.end());
@@ -412,7 +423,7 @@ class InterfaceShearTest {
       bool placed = false;
       for (int attempt = 0; attempt < 20000 && !placed; ++attempt) {
         const double x = r + (s.length - 2.0 * r) * u(rng);
-        const double y = ymin + r + (s.height - ymin - 2.0 * r) * u(rng);
+        const double y = ymin + r + (growth_height() - ymin - 2.0 * r) * u(rng);
         const auto cx = std::min(nx - 1, static_cast<std::size_t>(x / cell));
         const auto cy = std::min(ny - 1, static_cast<std::size_t>(y / cell));
         bool free = true;

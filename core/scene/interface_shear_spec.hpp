@@ -62,6 +62,7 @@ struct InterfaceShearSpec {
   double servo_relaxation = 0.5;     ///< alpha of the servo: fraction of the stress error corrected per step
   // Preparation.
   double expected_porosity = 0.17;       ///< what preparation reaches when target_porosity cannot be
+  double growth_porosity = 0.32;         ///< the grains grow to full size in a box this loose
   double initial_radius_fraction = 0.6;  ///< radii start at this fraction of their size
   double growth_per_step = 2.0e-5;       ///< relative radius growth per step before the grains jam
   double jamming_stress_fraction = 0.05;  ///< the grains count as jammed at this fraction of the target stress
@@ -69,7 +70,7 @@ struct InterfaceShearSpec {
   double expansion_stress_factor = 5.0;  ///< expansion stops early at this multiple of the target stress
   double consolidation_tolerance = 0.01;  ///< |sigma - target| / target to accept consolidation
   double unbalanced_force_limit = 0.02;   ///< mean unbalanced force / mean contact force
-  std::int64_t max_preparation_steps = 400000;
+  std::int64_t max_preparation_steps = 800000;  // an upper bound: preparation stops once it has settled
 
   [[nodiscard]] double d50() const noexcept { return 0.5 * (d_min + d_max); }
   [[nodiscard]] double out_of_plane() const noexcept { return thickness > 0.0 ? thickness : d50(); }

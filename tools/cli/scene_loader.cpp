@@ -853,8 +853,8 @@ constexpr std::array<std::string_view, 3> is_material_keys{"density", "shear_mod
 constexpr std::array<std::string_view, 8> contact_keys{
     "rolling", "friction_particles", "friction_boundary", "friction_dead_zone", "friction_preparation",
     "rolling_friction", "damping_normal", "damping_tangential"};
-constexpr std::array<std::string_view, 9> preparation_keys{
-    "initial_radius_fraction", "growth_per_step", "jamming_stress_fraction", "inertial_number",
+constexpr std::array<std::string_view, 10> preparation_keys{
+    "initial_radius_fraction", "growth_per_step", "growth_porosity", "jamming_stress_fraction", "inertial_number",
     "expected_porosity", "expansion_stress_factor", "consolidation_tolerance", "unbalanced_force_limit", "max_steps"};
 constexpr std::array<Choice<scene::SurfaceKind>, 3> surface_kinds{{{"regular", scene::SurfaceKind::regular},
                                                                    {"irregular", scene::SurfaceKind::irregular},
@@ -966,6 +966,7 @@ scene::InterfaceShearSpec read_interface_shear(const Ctx& c, const toml::table& 
   const Table pr = t.table("preparation", preparation_keys);
   num(pr, "initial_radius_fraction", s.initial_radius_fraction, {0.0, 1.0, true, false});
   num(pr, "growth_per_step", s.growth_per_step, positive);
+  num(pr, "growth_porosity", s.growth_porosity, unit_open);
   num(pr, "jamming_stress_fraction", s.jamming_stress_fraction, unit_open);
   num(pr, "inertial_number", s.preparation_inertial_number, positive);
   num(pr, "expected_porosity", s.expected_porosity, unit_open);
