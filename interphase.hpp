@@ -4,6 +4,7 @@
 #include "core/error.hpp"
 #include "core/version.hpp"
 #include "core/analysis/band_orientation.hpp"
+#include "core/analysis/stress_peak.hpp"
 #include "core/analysis/shear_band.hpp"
 #include "core/engine/aligned_vector.hpp"
 #include "core/engine/cell_list.hpp"

@@ -791,6 +791,7 @@ max_steps = 60000
   const std::string summary = slurp(out / "summary.json");
   for (const char* key : {"\"particles\"", "\"steps\"", "\"dt_s\"", "\"wall_seconds\"", "\"particle_steps_per_second\"",
                           "\"peak_stress_ratio\"", "\"shear_displacement_at_peak_mm\"", "\"residual_stress_ratio\"",
+                          "\"first_peak_stress_ratio\"", "\"shear_displacement_at_first_peak_mm\"",
                           "\"max_dilation_mm\"", "\"max_inertial_number\"", "\"porosity\"", "\"rn\": 1.0"})
     CHECK_THAT(summary, Contains(key));
   const std::string series = slurp(out / "series.csv");

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "interphase/core/analysis/band_orientation.hpp"
+#include "interphase/core/analysis/stress_peak.hpp"
 #include "interphase/core/error.hpp"
 
 using namespace interphase::analysis;
@@ -334,4 +335,27 @@ TEST_CASE("Each single formula checks the inputs it uses, under the names it is 
   CHECK_THROWS_WITH(roscoe_angle(4.9, 100.0, names), Contains("--beta: must be in [-90, 90] degrees"));
   CHECK_THROWS_AS(validate_orientation_inputs(30.0, 4.9, 1e300), InputError);
   CHECK_NOTHROW(validate_orientation_inputs(30.0, 4.9, 44.0));
+}
+
+TEST_CASE("The first peak of a stress ratio curve ignores spikes and later, higher swings", "[analysis][peak]") {
+  // A rise to 0.6 at 1 mm, softening to 0.45, a one-row spike of 1.5 at 0.4 mm and a broad
+  // swing to 0.7 at 5 mm: the first peak is 0.6 at 1 mm.
+  std::vector<double> u, r;
+  for (int k = 0; k <= 630; ++k) {
+    const double x = 0.01 * k;
+    double v = x < 1.0 ? 0.6 * x : 0.45 + 0.15 * std::exp(-(x - 1.0) / 0.5);
+    if (k == 40) v = 1.5;
+    v += 0.25 * std::exp(-(x - 5.0) * (x - 5.0) / 0.05);
+    u.push_back(x);
+    r.push_back(v);
+  }
+  const auto p = interphase::analysis::first_peak(u, r, 0.1);
+  REQUIRE(p.found);
+  CHECK_THAT(p.displacement, Catch::Matchers::WithinAbs(1.0, 0.06));
+  CHECK_THAT(p.ratio, Catch::Matchers::WithinAbs(0.6, 0.02));
+  // A curve that only hardens: its largest value.
+  const std::vector<double> uh{0.0, 1.0, 2.0, 3.0}, rh{0.1, 0.3, 0.4, 0.5};
+  const auto h = interphase::analysis::first_peak(uh, rh, 0.5);
+  CHECK(h.displacement == 3.0);
+  CHECK_FALSE(interphase::analysis::first_peak({}, {}, 0.1).found);
 }

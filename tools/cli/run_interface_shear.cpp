@@ -17,6 +17,7 @@
 
 #include "bands_command.hpp"
 #include "figures.hpp"
+#include "interphase/core/analysis/stress_peak.hpp"
 #include "interphase/core/engine/state_archive.hpp"
 #include "interphase/core/error.hpp"
 #include "interphase/core/io/atomic_file.hpp"
@@ -377,6 +378,18 @@ class ShearRun {
     j["resumed"] = resumed_;
     j["peak_stress_ratio"] = record_.peak;
     j["shear_displacement_at_peak_mm"] = 1e3 * record_.peak_at;
+    // The paper's peak (Figure 3.4): the first maximum before softening, on the series smoothed
+    // over 0.1 mm; the largest value above may be a later stick-slip spike.
+    {
+      std::vector<double> u, r;
+      for (const auto& [d, s] : record_.ratios) {
+        u.push_back(d);
+        r.push_back(s);
+      }
+      const analysis::StressPeak first = analysis::first_peak(u, r, 0.1e-3);
+      j["first_peak_stress_ratio"] = first.found ? nlohmann::json(first.ratio) : nlohmann::json(nullptr);
+      j["shear_displacement_at_first_peak_mm"] = first.found ? nlohmann::json(1e3 * first.displacement) : nlohmann::json(nullptr);
+    }
     j["residual_stress_ratio"] = residual;
     j["max_dilation_mm"] = 1e3 * record_.max_dilation;
     j["max_inertial_number"] = record_.max_inertial;
