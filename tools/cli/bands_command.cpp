@@ -176,6 +176,7 @@ struct Run {
   json summary;
   an::BandFrame frame;
   double peak_ratio = 0.0, peak_mm = 0.0;
+  std::string peak_key;  ///< the summary key the peak came from
   std::vector<std::array<double, 2>> surface;  ///< the rough section's profile at rest (m); may be empty
   Table columns;
   io::SnapshotFile start;
@@ -197,8 +198,13 @@ Run read_run(const fs::path& dir) {
   an::BandFrame& f = r.frame;
   f.d50 = number(r.summary, summary, "d50_m");
   if (!(f.d50 > 0.0)) fail(summary, 0, "", "key d50_m: must be positive");
-  r.peak_ratio = number(r.summary, summary, "peak_stress_ratio");
-  r.peak_mm = number(r.summary, summary, "shear_displacement_at_peak_mm");
+  // The paper's peak is the first maximum before softening (first_peak_stress_ratio); older
+  // runs, or one that never softens clearly, have only the largest value.
+  const json* first_peak = find_key(r.summary, "first_peak_stress_ratio");
+  const bool first = first_peak != nullptr && first_peak->is_number();
+  r.peak_key = first ? "first_peak_stress_ratio" : "peak_stress_ratio";
+  r.peak_ratio = number(r.summary, summary, r.peak_key);
+  r.peak_mm = number(r.summary, summary, first ? "shear_displacement_at_first_peak_mm" : "shear_displacement_at_peak_mm");
 
   if (fs::exists(dir / "surface.csv")) {
     const Table s = read_table(dir / "surface.csv", "surface profile", {"x_m", "y_m"});
@@ -628,6 +634,7 @@ int run_bands(const BandsArgs& args, std::ostream& out) {
   j["spacing_d50"] = spacing_d50;
   j["peak_stress_ratio"] = run.peak_ratio;
   j["shear_displacement_at_peak_mm"] = run.peak_mm;
+  j["peak_from"] = run.peak_key;
   j["shear_band_thickness_d50"] = {{"snapshot_mm", thick.at->u_mm},
                                    {"profile", number_or_null(thick.column.thickness_d50())},
                                    {"strain", number_or_null(thick.strain.thickness_d50())}};
