@@ -114,4 +114,20 @@ class StateReader {
   std::size_t at_ = 0;
 };
 
+/// The state of anything with a `serialize(archive)` member, as bytes.
+template <class T>
+[[nodiscard]] std::string save_state_of(const T& object) {
+  StateWriter w;
+  const_cast<T&>(object).serialize(w);  // the writer only reads
+  return w.bytes();
+}
+
+/// Restores what save_state_of wrote; throws StateError if the bytes do not fit exactly.
+template <class T>
+void restore_state_of(T& object, std::string_view bytes) {
+  StateReader r(bytes);
+  object.serialize(r);
+  if (!r.done()) throw StateError("checkpoint: trailing bytes after the saved state");
+}
+
 }  // namespace interphase

@@ -211,19 +211,11 @@ class World {
   /// The whole state as bytes: particles, walls, neighbour list with its springs, wall
   /// contacts, pair constants, clock and counters. restore_state() on a World of the same
   /// Model with as many materials continues bit for bit as this one would have.
-  [[nodiscard]] std::string save_state() const {
-    StateWriter w;
-    const_cast<World&>(*this).serialize(w);  // the writer only reads
-    return w.bytes();
-  }
+  [[nodiscard]] std::string save_state() const { return save_state_of(*this); }
 
   /// Replaces this world's state by a saved one; throws StateError if the bytes are not a
   /// state of this Model.
-  void restore_state(std::string_view bytes) {
-    StateReader r(bytes);
-    serialize(r);
-    if (!r.done()) throw StateError("checkpoint: trailing bytes after the world's state");
-  }
+  void restore_state(std::string_view bytes) { restore_state_of(*this, bytes); }
 
   /// The walk save_state and restore_state share (see state_archive.hpp); public so that a
   /// protocol holding a World can put both in one archive.

@@ -216,16 +216,8 @@ class InterfaceShearTest {
 
   /// The test's whole state (world, preparation, columns, shear progress) as bytes, and back
   /// into a test built from the same spec; see core/engine/state_archive.hpp.
-  [[nodiscard]] std::string save_state() const {
-    StateWriter w;
-    const_cast<InterfaceShearTest&>(*this).serialize(w);  // the writer only reads
-    return w.bytes();
-  }
-  void restore_state(std::string_view bytes) {
-    StateReader r(bytes);
-    serialize(r);
-    if (!r.done()) throw StateError("checkpoint: trailing bytes after the test's state");
-  }
+  [[nodiscard]] std::string save_state() const { return save_state_of(*this); }
+  void restore_state(std::string_view bytes) { restore_state_of(*this, bytes); }
   template <class Archive>
   void serialize(Archive& a) {
     world_.serialize(a);

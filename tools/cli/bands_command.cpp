@@ -32,6 +32,8 @@
 #include "interphase/core/strain/strain.hpp"
 #include "interphase/core/version.hpp"
 #include "figures.hpp"
+#include "option_number.hpp"
+#include "run_layout.hpp"
 
 namespace interphase::cli {
 
@@ -149,20 +151,6 @@ double number(const json& j, const fs::path& file, const std::string& key) {
   return *v;
 }
 
-double positive_option(std::string_view option, const std::string& text) {
-  double v = 0.0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (text.empty() || ec != std::errc() || end != text.data() + text.size())
-    throw InputError(std::string(option) + ": not a number: \"" + text + "\"");
-  if (!(v > 0.0) || !std::isfinite(v)) throw InputError(std::string(option) + ": must be a positive number, got " + text);
-  return v;
-}
-
-std::string mm_label(double u_mm) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2f", u_mm);
-  return buf;
-}
 
 struct SnapshotAt {
   double u_mm;            ///< shear displacement
@@ -271,7 +259,7 @@ Run read_run(const fs::path& dir) {
   }
   for (const double u : listed)
     if (std::none_of(r.snapshots.begin(), r.snapshots.end(), [&](const SnapshotAt& s) { return std::abs(s.u_mm - u) < same_mm; }))
-      fail(snaps / ("shear-" + mm_label(u) + "mm.csv"), 0, "",
+      fail(snaps / snapshot_file_name(u), 0, "",
            "cannot read the snapshot: no such file (summary.json lists " + mm_label(u) + " mm)");
   if (r.snapshots.empty()) fail(snaps, 0, "", "no shear snapshots (shear-U.UUmm.csv) in the directory");
   std::sort(r.snapshots.begin(), r.snapshots.end(), [](const SnapshotAt& a, const SnapshotAt& b) { return a.u_mm < b.u_mm; });
@@ -513,9 +501,9 @@ CLI::App* add_bands_command(CLI::App& app, BandsArgs& args) {
 }
 
 int run_bands(const BandsArgs& args, std::ostream& out) {
-  const double spacing_d50 = positive_option("--spacing", args.spacing);
+  const double spacing_d50 = positive_option_number("--spacing", args.spacing);
   const bool chosen = !args.snapshot.empty();
-  const double chosen_mm = chosen ? positive_option("--snapshot", args.snapshot) : 0.0;
+  const double chosen_mm = chosen ? positive_option_number("--snapshot", args.snapshot) : 0.0;
   const fs::path dir = args.run_dir;
   const Run run = read_run(dir);
   const an::BandFrame& frame = run.frame;

@@ -3,35 +3,20 @@
 
 #include <nlohmann/json.hpp>
 
-#include <charconv>
 #include <ostream>
 #include <string_view>
-#include <system_error>
 
 #include "interphase/core/analysis/band_orientation.hpp"
 #include "interphase/core/error.hpp"
+#include "option_number.hpp"
 
 namespace interphase::cli {
 
 namespace {
 
-/// The whole of `text` as a decimal number (an optional sign, digits, a point, an exponent;
-/// "nan" and "inf" are read here and rejected by the range checks), or an InputError naming
-/// `option`.
+/// An angle option, or an InputError naming it.
 double parse_angle(std::string_view option, std::string_view text) {
-  std::string_view digits = text;
-  if (digits.starts_with('+')) digits.remove_prefix(1);  // from_chars takes '-' but not '+'
-  double value = 0.0;
-  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
-  const bool whole = !digits.empty() && end == digits.data() + digits.size();
-  if (ec == std::errc::invalid_argument || !whole || (text.starts_with('+') && digits.starts_with('-'))) {
-    throw InputError(std::string(option) + ": not a number: \"" + std::string(text) +
-                     "\" (expected an angle in degrees, e.g. 30 or 4.9)");
-  }
-  if (ec == std::errc::result_out_of_range) {
-    throw InputError(std::string(option) + ": out of range of a double: \"" + std::string(text) + "\"");
-  }
-  return value;
+  return option_number(option, text, "an angle in degrees, e.g. 30 or 4.9");
 }
 
 }  // namespace

@@ -25,6 +25,7 @@
 #include "interphase/core/scene/interface_shear.hpp"
 #include "interphase/core/version.hpp"
 #include "progress.hpp"
+#include "run_layout.hpp"
 #include "run_scene.hpp"
 #include "scene_loader.hpp"
 
@@ -81,12 +82,6 @@ void append_row(std::string& out, const ShearState& s) {
   out += '\n';
 }
 
-/// "0.50" for 0.5 mm: snapshot file names and the columns.csv key.
-std::string mm_label(double metres) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2f", 1e3 * metres);
-  return buf;
-}
 
 /// FNV-1a of a file's bytes: a resumed run checks that its scene file has not changed.
 std::uint64_t file_fingerprint(const fs::path& file) {
@@ -155,7 +150,7 @@ void append_columns(std::string& out, double u, const std::vector<std::vector<st
   for (std::size_t c = 0; c < cols.size(); ++c)
     for (const std::int32_t tag : cols[c]) {
       const auto t = static_cast<std::size_t>(tag);
-      out += mm_label(u);
+      out += mm_label(1e3 * u);
       out += ',';
       append_number(out, static_cast<std::int64_t>(c + 1));
       out += ',';
@@ -241,12 +236,12 @@ class ShearRun {
         [&](const ShearState& s) {
           record_.add(s);
           progress.report((s.shear_displacement - done_before) / (spec_.shear_displacement - done_before), [&] {
-            return "shearing, " + mm_label(s.shear_displacement) + " of " + mm_label(spec_.shear_displacement) + " mm";
+            return "shearing, " + mm_label(1e3 * s.shear_displacement) + " of " + mm_label(1e3 * spec_.shear_displacement) + " mm";
           });
         },
         [&](double u) {
           const io::Snapshot snap = io::snapshot_of(world);
-          io::write_snapshot_csv(out_ / "snapshots" / ("shear-" + mm_label(u) + "mm.csv"), snap);
+          io::write_snapshot_csv(out_ / "snapshots" / snapshot_file_name(1e3 * u), snap);
           append_columns(record_.columns, u, test.columns(), record_.initial, snap);
         },
         [&] {
@@ -266,7 +261,7 @@ class ShearRun {
     write_series();
     if (stopped) {
       std::cerr << "interphase: " << (interrupt_requested ? "interrupted" : "stopped") << " at "
-                << mm_label(test.shear_displacement()) << " mm of shear; the outputs so far and "
+                << mm_label(1e3 * test.shear_displacement()) << " mm of shear; the outputs so far and "
                 << (out_ / checkpoint_name).string() << " are written; finish with: interphase run --resume "
                 << out_.string() << "\n";
       return interrupt_requested ? exit_interrupted : 0;

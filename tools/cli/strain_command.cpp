@@ -4,19 +4,18 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <limits>
 #include <optional>
 #include <ostream>
 #include <string_view>
-#include <system_error>
 
 #include "interphase/core/error.hpp"
 #include "interphase/core/io/grid_writer.hpp"
 #include "interphase/core/io/snapshot_reader.hpp"
 #include "interphase/core/strain/strain.hpp"
+#include "option_number.hpp"
 
 namespace interphase::cli {
 
@@ -30,22 +29,11 @@ struct Length {
   bool in_d50;
 };
 
-double parse_positive(std::string_view option, std::string_view text, std::string_view expected) {
-  std::string_view digits = text;
-  if (digits.starts_with('+')) digits.remove_prefix(1);
-  double v = 0.0;
-  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), v);
-  if (digits.empty() || ec != std::errc() || end != digits.data() + digits.size())
-    throw InputError(std::string(option) + ": not a number: \"" + std::string(text) + "\" (expected " + std::string(expected) + ")");
-  if (!(v > 0.0) || !std::isfinite(v))
-    throw InputError(std::string(option) + ": must be a positive number, got " + std::string(text));
-  return v;
-}
 
 Length parse_length(std::string_view option, std::string_view text) {
   const bool d50 = text.size() > 3 && (text.ends_with("d50") || text.ends_with("D50"));
   const std::string_view number = d50 ? text.substr(0, text.size() - 3) : text;
-  return {parse_positive(option, number, "a length in m, or a multiple of D50 such as 0.25d50"), d50};
+  return {positive_option_number(option, number, "a length in m, or a multiple of D50 such as 0.25d50"), d50};
 }
 
 strain::Spacing parse_spacing(const std::string& text) {
@@ -62,7 +50,7 @@ strain::Spacing parse_spacing(const std::string& text) {
 double parse_mask_ratio(const std::string& text) {
   if (text.empty()) return strain::default_mask_ratio;
   if (text == "inf") return std::numeric_limits<double>::infinity();
-  return parse_positive("--mask-ratio", text, "a positive number, or inf for no automatic mask");
+  return positive_option_number("--mask-ratio", text, "a positive number, or inf for no automatic mask");
 }
 
 strain::OSullivan2003 parse_support(const StrainArgs& args) {
