@@ -16,6 +16,7 @@
 #include "run_scene.hpp"
 #include "scene_loader.hpp"
 #include "strain_command.hpp"
+#include "sweep_command.hpp"
 
 namespace interphase::cli {
 
@@ -60,6 +61,10 @@ int interphase_main(int argc, char** argv) {
   run->add_option("--threads", options.threads, "Number of threads (default: OpenMP's choice)")
       ->check(CLI::Range(1, std::numeric_limits<int>::max()));
   run->add_flag("--no-progress", no_progress, "Do not print a progress line on stderr");
+  std::string status_file;
+  run->add_option("--status-file", status_file,
+                  "Interface shear: keep the run's stage and shear displacement in FILE as JSON (for sweeps and schedulers)")
+      ->type_name("FILE");
 
   OrientArgs orient_args;
   CLI::App* orient = add_orient_command(app, orient_args);
@@ -67,6 +72,8 @@ int interphase_main(int argc, char** argv) {
   CLI::App* strain = add_strain_command(app, strain_args);
   BandsArgs bands_args;
   CLI::App* bands = add_bands_command(app, bands_args);
+  SweepArgs sweep_args;
+  CLI::App* sweep = add_sweep_command(app, sweep_args);
 
   try {
     app.parse(argc, argv);
@@ -79,6 +86,7 @@ int interphase_main(int argc, char** argv) {
       options.out_dir = out_dir;
       options.progress = !no_progress;
       options.figures = !no_figures;
+      options.status_file = status_file;
       if (stop_opt->count() > 0) options.stop_at = 1e-3 * stop_at_mm;
       if (resume_opt->count() > 0) {
         if (!overrides.empty()) throw InputError("--resume: --set is not allowed; the run keeps the overrides it began with");
@@ -93,6 +101,7 @@ int interphase_main(int argc, char** argv) {
     if (orient->parsed()) return run_orient(orient_args, std::cout);
     if (strain->parsed()) return run_strain(strain_args, std::cout);
     if (bands->parsed()) return run_bands(bands_args, std::cout);
+    if (sweep->parsed()) return run_sweep(sweep_args, std::cout);
     std::cerr << "interphase: error: no command given\n";
     return exit_input;
   } catch (const InputError& e) {

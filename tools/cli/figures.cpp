@@ -10,18 +10,13 @@
 #include <string>
 #include <system_error>
 
+#include "shell_quote.hpp"
+
 namespace interphase::cli {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-/// A single-quoted shell word.
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
 
 /// Debian's python3 (matplotlib comes from its packages); another python3 on PATH may lack it.
 std::string python() { return fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3"; }

@@ -26,6 +26,7 @@
 #include "interphase/core/version.hpp"
 #include "progress.hpp"
 #include "run_layout.hpp"
+#include "run_status.hpp"
 #include "run_scene.hpp"
 #include "scene_loader.hpp"
 
@@ -204,6 +205,7 @@ class ShearRun {
     auto& world = test.world();
     if (!resumed_) {
       Progress progress(options_.progress, 1);
+      status_.update({"preparing", 0.0, 1e3 * spec_.shear_displacement});
       test.prepare([&](const char* stage, double fraction) {
         progress.report(fraction, [&] { return std::string(stage) + ", step " + std::to_string(world.steps()); });
       });
@@ -235,6 +237,7 @@ class ShearRun {
     test.shear(
         [&](const ShearState& s) {
           record_.add(s);
+          status_.update({"shearing", 1e3 * s.shear_displacement, 1e3 * spec_.shear_displacement});
           progress.report((s.shear_displacement - done_before) / (spec_.shear_displacement - done_before), [&] {
             return "shearing, " + mm_label(1e3 * s.shear_displacement) + " of " + mm_label(1e3 * spec_.shear_displacement) + " mm";
           });
@@ -260,6 +263,7 @@ class ShearRun {
     progress.finish();
     write_series();
     if (stopped) {
+      status_.update({"stopped", 1e3 * test.shear_displacement(), 1e3 * spec_.shear_displacement});
       std::cerr << "interphase: " << (interrupt_requested ? "interrupted" : "stopped") << " at "
                 << mm_label(1e3 * test.shear_displacement()) << " mm of shear; the outputs so far and "
                 << (out_ / checkpoint_name).string() << " are written; finish with: interphase run --resume "
@@ -273,6 +277,7 @@ class ShearRun {
     fs::remove(out_ / checkpoint_name);
     analyse_bands();
     if (options_.figures) draw_run_figures(out_, std::cout);
+    status_.update({"finished", 1e3 * test.shear_displacement(), 1e3 * spec_.shear_displacement});
     return 0;
   }
 
@@ -422,6 +427,7 @@ class ShearRun {
   ShearRecord record_;
   bool resumed_ = false;
   clock::time_point session_start_ = clock::now();
+  RunStatusFile status_{options_.status_file};
 };
 
 }  // namespace

@@ -17,6 +17,8 @@ struct RunOptions {
   bool figures = true;   ///< draw DIR/figures/ with tools/plot (interface shear runs)
   /// Interface shear: stop at this shear displacement (m), writing a checkpoint to resume from.
   std::optional<double> stop_at;
+  /// Interface shear: where to keep the run's progress as JSON (run_status.hpp); empty: nowhere.
+  std::filesystem::path status_file;
   /// The scene file and overrides as given, so a checkpoint can find them again.
   std::filesystem::path scene_file;
   std::vector<std::string> overrides;

@@ -1,0 +1,60 @@
+// A sweep file (TOML): a base scene, overrides for every case, and the keys to vary; its cases
+// are the product of the varied values. `interphase sweep` runs them.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace interphase::cli {
+
+/// One run of a sweep: its directory name, the value of each varied key (a TOML literal, in
+/// the order of Sweep::varied) and every override it passes to `interphase run --set`.
+struct SweepCase {
+  std::string name;
+  std::vector<std::string> values;
+  std::vector<std::string> overrides;
+};
+
+/// [sweep.slurm]: what `interphase sweep --emit slurm` writes into the job script.
+struct SlurmOptions {
+  std::string partition, time, account;
+  std::vector<std::string> directives;  ///< further #SBATCH lines, e.g. "--mem=2G"
+};
+
+struct Sweep {
+  std::filesystem::path file;  ///< the sweep file, absolute
+  std::filesystem::path base;  ///< the base scene, absolute
+  std::string name, title;
+  int threads = 1;  ///< per case
+  std::vector<std::string> varied;  ///< dotted scene keys, in the file's order
+  std::vector<SweepCase> cases;
+  SlurmOptions slurm;
+};
+
+/// Reads and validates a sweep file:
+///
+///   [sweep]
+///   name = "group-1"               # default: the file's stem
+///   title = "Table 3.1, group 1"   # for figures and reports
+///   base = "simulation-A.toml"     # relative to the sweep file
+///   threads = 1                    # per case
+///   [sweep.set]                    # overrides for every case: dotted keys or nested tables
+///   "interface_shear.shear_displacement" = 0.002
+///   [sweep.vary]                   # lists, or ranges {from, to, step} / {from, to, count}
+///   "interface_shear.surface.rt_d50" = [0.1, 0.2, 0.5]
+///   [sweep.slurm]                  # partition, time, account, directives = ["--mem=2G"]
+///
+/// The cases are the product of the varied lists, the first key outermost; each is named
+/// `key=value,key=value` from the last component of each key (the file stem for a path). Every
+/// case's scene is loaded (load_scene with its overrides) before the sweep is accepted.
+/// Throws InputError naming the file, line and key, or the case, and the reason.
+Sweep load_sweep(const std::filesystem::path& file);
+
+/// The sweep as DIR/sweep.json records it, and back (InputError naming `where` if malformed).
+nlohmann::json sweep_json(const Sweep& sweep);
+Sweep sweep_from_json(const nlohmann::json& j, const std::string& where);
+
+}  // namespace interphase::cli
