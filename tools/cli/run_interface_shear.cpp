@@ -234,32 +234,40 @@ class ShearRun {
     bool stopped = false;
     Progress progress(options_.progress, 1);
     const double done_before = test.shear_displacement();
-    test.shear(
-        [&](const ShearState& s) {
-          record_.add(s);
-          status_.update({"shearing", 1e3 * s.shear_displacement, 1e3 * spec_.shear_displacement});
-          progress.report((s.shear_displacement - done_before) / (spec_.shear_displacement - done_before), [&] {
-            return "shearing, " + mm_label(1e3 * s.shear_displacement) + " of " + mm_label(1e3 * spec_.shear_displacement) + " mm";
+    try {
+      test.shear(
+          [&](const ShearState& s) {
+            record_.add(s);
+            status_.update({"shearing", 1e3 * s.shear_displacement, 1e3 * spec_.shear_displacement});
+            progress.report((s.shear_displacement - done_before) / (spec_.shear_displacement - done_before), [&] {
+              return "shearing, " + mm_label(1e3 * s.shear_displacement) + " of " + mm_label(1e3 * spec_.shear_displacement) + " mm";
+            });
+          },
+          [&](double u) {
+            const io::Snapshot snap = io::snapshot_of(world);
+            io::write_snapshot_csv(out_ / "snapshots" / snapshot_file_name(1e3 * u), snap);
+            append_columns(record_.columns, u, test.columns(), record_.initial, snap);
+          },
+          [&] {
+            monitor_stiffness();
+            const auto now = clock::now();
+            const bool due = spec_.checkpoint_minutes > 0.0 && seconds(now - last_checkpoint) >= 60.0 * spec_.checkpoint_minutes;
+            stopped = interrupt_requested != 0 ||
+                      (options_.stop_at && test.shear_displacement() >= *options_.stop_at - 1e-15 && !test.finished());
+            if (due || stopped) {
+              write_checkpoint(seconds(now - shear_start));
+              write_series();  // the rows so far, to look at while the run goes on
+              last_checkpoint = now;
+            }
+            return stopped;
           });
-        },
-        [&](double u) {
-          const io::Snapshot snap = io::snapshot_of(world);
-          io::write_snapshot_csv(out_ / "snapshots" / snapshot_file_name(1e3 * u), snap);
-          append_columns(record_.columns, u, test.columns(), record_.initial, snap);
-        },
-        [&] {
-          monitor_stiffness();
-          const auto now = clock::now();
-          const bool due = spec_.checkpoint_minutes > 0.0 && seconds(now - last_checkpoint) >= 60.0 * spec_.checkpoint_minutes;
-          stopped = interrupt_requested != 0 ||
-                    (options_.stop_at && test.shear_displacement() >= *options_.stop_at - 1e-15 && !test.finished());
-          if (due || stopped) {
-            write_checkpoint(seconds(now - shear_start));
-            write_series();  // the rows so far, to look at while the run goes on
-            last_checkpoint = now;
-          }
-          return stopped;
-        });
+    } catch (const InstabilityError&) {
+      // Keep the rows up to the failure beside the last checkpoint, for the post-mortem.
+      progress.finish();
+      write_series();
+      status_.update({"unstable", 1e3 * test.shear_displacement(), 1e3 * spec_.shear_displacement});
+      throw;
+    }
     progress.finish();
     write_series();
     if (stopped) {

@@ -1,7 +1,7 @@
 // A run's progress as a small JSON file (`interphase run --status-file FILE`), for the sweep
 // runner and schedulers to read while the run goes on:
 //   {"stage": "shearing", "shear_mm": 2.1, "of_mm": 6.3}
-// stage is "preparing", "shearing", "stopped" or "finished". Rewritten whole (renamed into
+// stage is "preparing", "shearing", "stopped", "unstable" or "finished". Rewritten whole (renamed into
 // place) at most every two seconds, and at each change of stage.
 #pragma once
 

@@ -36,8 +36,14 @@ struct Leaf {
   const toml::node* node;
 };
 
-/// The TOML literal of a scalar node, keeping its type (an integer stays an integer).
+/// The TOML literal of a value (a scalar or an array of them), keeping its type: an integer
+/// stays an integer.
 std::string literal_of(const Ctx& c, const toml::node& n, std::string_view path) {
+  if (const auto* a = n.as_array()) {
+    std::string out = "[";
+    for (std::size_t i = 0; i < a->size(); ++i) out += (i ? ", " : "") + literal_of(c, (*a)[i], index_path(path, i));
+    return out + "]";
+  }
   if (const auto* s = n.as_string()) return toml_basic_string(s->get());
   if (const auto* i = n.as_integer()) return std::to_string(i->get());
   if (const auto* b = n.as_boolean()) return b->get() ? "true" : "false";
@@ -47,12 +53,17 @@ std::string literal_of(const Ctx& c, const toml::node& n, std::string_view path)
     if (v.find_first_of(".e") == std::string::npos) v += ".0";
     return v;
   }
-  c.fail(&n, path, "expected a number, string or boolean, got " + describe(n));
+  c.fail(&n, path, "expected a number, string, boolean or an array of them, got " + describe(n));
 }
 
-/// A directory-safe label: the file stem of a path, other characters than [A-Za-z0-9._+-] as _.
+/// A directory-safe label: the file stem of a path, other characters than [A-Za-z0-9._+-] as
+/// _, the elements of an array joined by -.
 std::string label_of(const toml::node& n) {
   std::string s;
+  if (const auto* a = n.as_array()) {
+    for (std::size_t i = 0; i < a->size(); ++i) s += (i ? "-" : "") + label_of((*a)[i]);
+    return s.empty() ? "_" : s;
+  }
   if (const auto* str = n.as_string()) {
     s = str->get();
     if (s.find('/') != std::string::npos || fs::path(s).has_extension()) s = fs::path(s).stem().string();
@@ -101,11 +112,7 @@ std::vector<Value> values_of(const Ctx& c, const Leaf& leaf, const std::string& 
   std::vector<Value> out;
   if (const auto* a = leaf.node->as_array()) {
     if (a->empty()) c.fail(leaf.node, path, "an empty list gives no cases");
-    for (std::size_t i = 0; i < a->size(); ++i) {
-      const toml::node& n = (*a)[i];
-      if (n.is_array() || n.is_table()) c.fail(&n, index_path(path, i), "expected a number, string or boolean, got " + describe(n));
-      out.push_back({literal_of(c, n, index_path(path, i)), label_of(n)});
-    }
+    for (std::size_t i = 0; i < a->size(); ++i) out.push_back({literal_of(c, (*a)[i], index_path(path, i)), label_of((*a)[i])});
     return out;
   }
   const auto* t = leaf.node->as_table();
@@ -188,9 +195,7 @@ Sweep load_sweep(const fs::path& file) {
     flatten(*set->as_table(), "", false, leaves);
     sort_by_line(leaves);
     for (const auto& l : leaves) {
-      const std::string path = s.path("set") + "." + l.key;
-      if (l.node->is_array()) c.fail(l.node, path, "a list belongs in [sweep.vary]; [sweep.set] gives one value for every case");
-      fixed.push_back(override_of(l.key, literal_of(c, *l.node, path)));
+      fixed.push_back(override_of(l.key, literal_of(c, *l.node, s.path("set") + "." + l.key)));
     }
   }
 

@@ -3,6 +3,8 @@
 
   figures/sweep_peak.png       peak stress ratio against each varied number (one panel each)
   figures/sweep_thickness.png  shear band thickness (both measures) against peak stress ratio
+  figures/sweep_column9.png    column 9's horizontal displacement against height, every finished
+                               case, at 1 and 2 mm of shear (Figures 3.8 and 3.12)
 
 The peak is the paper's (first_peak_stress_ratio: the first maximum followed by softening);
 the largest value of the series is drawn beside it, hollow.
@@ -83,6 +85,58 @@ def main(directory):
     ax.legend(fontsize=8)
     fig.tight_layout()
     path = os.path.join(out, "sweep_thickness.png")
+    fig.savefig(path, dpi=150)
+    plt.close(fig)
+    print("wrote", path)
+
+    draw_column9(directory, sweep, rows, out, title)
+
+
+def column_profile(case_dir, label, column=9, bin_mm=0.7):
+    """(height mm, mean ux mm) of one column at one snapshot, in bins of one D50, or None."""
+    path = os.path.join(case_dir, "columns.csv")
+    if not os.path.isfile(path):
+        return None
+    bins = {}
+    with open(path) as f:
+        for r in csv.DictReader(f):
+            if r["snapshot_mm"] != label or int(r["column"]) != column:
+                continue
+            k = int(float(r["y0_mm"]) // bin_mm)
+            s = bins.setdefault(k, [0.0, 0])
+            s[0] += float(r["ux_mm"])
+            s[1] += 1
+    if not bins:
+        return None
+    ks = sorted(bins)
+    return [(k + 0.5) * bin_mm for k in ks], [bins[k][0] / bins[k][1] for k in ks]
+
+
+def draw_column9(directory, sweep, rows, out, title):
+    labels = ("1.00", "2.00")
+    fig, axes = plt.subplots(1, len(labels), figsize=(9.0, 4.2), squeeze=False, sharey=True)
+    drawn = 0
+    for ax, label in zip(axes[0], labels):
+        for i, r in enumerate(rows):
+            if r["status"] != "finished":
+                continue
+            prof = column_profile(os.path.join(directory, "cases", r["case"]), label)
+            if prof is None:
+                continue
+            ax.plot(prof[1], prof[0], "-", lw=1.2, color=plt.cm.viridis(i / max(1, len(rows) - 1)), label=r["case"])
+            drawn += 1
+        ax.set_title(f"{float(label):g} mm of shear")
+        ax.set_xlabel("horizontal displacement of column 9 (mm)")
+        ax.grid(True, alpha=0.3)
+    axes[0][0].set_ylabel("initial height (mm)")
+    if drawn == 0:
+        plt.close(fig)
+        print("sweep.py: no finished case has column 9 at 1 or 2 mm; sweep_column9.png skipped", file=sys.stderr)
+        return
+    axes[0][-1].legend(fontsize=7, loc="upper left")
+    fig.suptitle(title)
+    fig.tight_layout()
+    path = os.path.join(out, "sweep_column9.png")
     fig.savefig(path, dpi=150)
     plt.close(fig)
     print("wrote", path)
