@@ -3,3 +3,8 @@ find_package(Catch2 2.13 REQUIRED)
 add_subdirectory(unit)
 add_subdirectory(cli)
 add_subdirectory(packaging)
+
+# The Slurm job array that `interphase sweep --emit slurm` writes, run on a single-node Slurm
+# started by the script (skipped without root or slurm-wlm).
+add_test(NAME slurm_sweep COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/slurm/run_emitted_sweep.sh" "$<TARGET_FILE:interphase_exe>")
+set_tests_properties(slurm_sweep PROPERTIES LABELS "slow;slurm" SKIP_RETURN_CODE 77 TIMEOUT 600)
