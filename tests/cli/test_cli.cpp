@@ -1293,4 +1293,19 @@ base = "shear.toml"
   const auto collected = run_main({"sweep", "--collect", out.string(), "--no-figures"});
   CHECK(collected.status == 0);
   CHECK(slurp(out / "summary.csv") == summary);
+
+  // The report over every sweep below a directory: the findings with this sweep's cases where
+  // it can (the orientations), and the command that runs each missing group.
+  const auto report = run_main({"sweep", "--report", dir.path().string()});
+  INFO(report.out << report.err);
+  REQUIRE(report.status == 0);
+  const std::string md = slurp(dir.path() / "REPRODUCTION.md");
+  CHECK_THAT(md, Contains("| `sweep` | 2 of 2 |"));
+  CHECK_THAT(md, Contains("Not run: `interphase sweep tools/scenes/sweeps/group-1.toml"));
+  CHECK_THAT(md, Contains("## 5. Roscoe's solution predicts the S2 orientation best") && Contains("| sweep | rt_d50=0.5 |"));
+  const fs::path empty = dir.path() / "empty";
+  fs::create_directories(empty);
+  const auto nothing = run_main({"sweep", "--report", empty.string()});
+  CHECK(nothing.status == 2);
+  CHECK_THAT(nothing.err, Contains("holds no sweep"));
 }

@@ -357,7 +357,11 @@ CLI::App* add_sweep_command(CLI::App& app, SweepArgs& args) {
   CLI::Option* file = sweep->add_option("SWEEP", args.sweep_file, "The sweep file (TOML)");
   CLI::Option* collect =
       sweep->add_option("--collect", args.collect, "Gather the results of the sweep in DIR (summary.csv, figures)")->type_name("DIR");
+  CLI::Option* report =
+      sweep->add_option("--report", args.report, "Write DIR/REPRODUCTION.md from the sweeps in DIR's subdirectories")->type_name("DIR");
   file->excludes(collect);
+  file->excludes(report);
+  collect->excludes(report);
   sweep->add_option("--out", args.out_dir, "Output directory (cases in DIR/cases/NAME/)")->capture_default_str();
   sweep->add_option("--jobs", args.jobs, "Cases run at once")->check(CLI::Range(1, 4096))->capture_default_str();
   sweep->add_option("--threads", args.threads, "Threads per case (default: the sweep file's threads, else 1)")
@@ -378,7 +382,19 @@ int run_sweep(const SweepArgs& args, std::ostream& out) {
     collect(read_recorded_sweep(dir), dir, !args.no_figures, out);
     return 0;
   }
-  if (args.sweep_file.empty()) throw InputError("sweep: a SWEEP file or --collect DIR is required");
+  if (!args.report.empty()) {
+    const fs::path dir = args.report;
+    if (!fs::is_directory(dir)) throw InputError("--report: " + dir.string() + ": no such directory");
+    std::size_t found = 0;
+    for (const auto& entry : fs::directory_iterator(dir))
+      if (fs::exists(entry.path() / "sweep.json")) {
+        collect(read_recorded_sweep(entry.path()), entry.path(), false, out);
+        ++found;
+      }
+    if (found == 0) throw InputError("--report: " + dir.string() + " holds no sweep (no subdirectory with a sweep.json)");
+    return run_plot_script("reproduction.py", dir, out) ? 0 : exit_internal;
+  }
+  if (args.sweep_file.empty()) throw InputError("sweep: a SWEEP file, --collect DIR or --report DIR is required");
   std::string stop_at;
   if (!args.stop_at.empty()) stop_at = std::to_string(positive_option_number("--stop-at", args.stop_at, "a shear displacement in mm"));
   const Sweep sweep = load_sweep(args.sweep_file);

@@ -20,11 +20,14 @@ struct SweepArgs {
   int case_index = -1;  ///< run this case only (0-based, as SLURM_ARRAY_TASK_ID)
   std::string emit;     ///< "slurm": write the job-array script instead of running
   std::string collect;  ///< DIR: gather the results of a sweep run elsewhere
+  std::string report;   ///< DIR: REPRODUCTION.md from the sweeps in DIR's subdirectories
   bool no_progress = false, no_figures = false;
 };
 
 /// Adds `sweep SWEEP.toml [--out DIR] [--jobs N] [--threads T] [--stop-at MM] [--case I]
-/// [--emit slurm] [--no-progress] [--no-figures]` and `sweep --collect DIR`.
+/// [--emit slurm] [--no-progress] [--no-figures]`, `sweep --collect DIR` and `sweep --report DIR`
+/// (every sweep in DIR's subdirectories collected, then DIR/REPRODUCTION.md written by
+/// tools/plot/reproduction.py: the paper's findings beside the engine's).
 CLI::App* add_sweep_command(CLI::App& app, SweepArgs& args);
 
 /// Runs the sweep. Each case runs in DIR/cases/NAME/ (`interphase run` with the case's --set
