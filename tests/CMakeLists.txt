@@ -8,3 +8,7 @@ add_subdirectory(packaging)
 # started by the script (skipped without root or slurm-wlm).
 add_test(NAME slurm_sweep COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/slurm/run_emitted_sweep.sh" "$<TARGET_FILE:interphase_exe>")
 set_tests_properties(slurm_sweep PROPERTIES LABELS "slow;slurm" SKIP_RETURN_CODE 77 TIMEOUT 600)
+# Fuzzing needs Clang's libFuzzer: the clang preset builds and runs the targets.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  add_subdirectory(fuzz)
+endif()
