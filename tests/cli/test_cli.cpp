@@ -836,6 +836,76 @@ max_steps = 60000
   CHECK_THAT(refused.err, Contains("has changed since the run began"));
 }
 
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <thread>
+
+extern char** environ;
+
+TEST_CASE("An interface shear run killed with SIGKILL mid-shear resumes to the same outputs, to the byte; a truncated checkpoint is refused",
+          "[cli][run][slow]") {
+  const TempDir dir;
+  const fs::path file = dir.write("shear.toml", R"([interface_shear]
+length = 0.016
+height = 0.008
+dead_zone = 0.003
+shear_displacement = 0.0002
+shear_velocity = 0.02
+snapshots = [0.0001, 0.0002]
+output_interval = 0.00002
+checkpoint_minutes = 0.001
+
+[interface_shear.preparation]
+max_steps = 60000
+)");
+  const fs::path whole = dir.path() / "whole";
+  REQUIRE(run_main({"run", file.string(), "--out", whole.string(), "--no-progress", "--no-figures"}).status == 0);
+
+  // The same run as a process of its own, killed (no chance to clean up) while it is shearing,
+  // after it has rewritten its checkpoint a few times since preparation ended.
+  const fs::path killed = dir.path() / "killed";
+  std::vector<std::string> argv{INTERPHASE_PROGRAM_PATH, "run", file.string(), "--out", killed.string(), "--no-progress",
+                                "--no-figures", "--status-file", (killed / "status.json").string()};
+  std::vector<char*> args;
+  for (auto& a : argv) args.push_back(a.data());
+  args.push_back(nullptr);
+  pid_t pid = 0;
+  REQUIRE(posix_spawn(&pid, argv[0].c_str(), nullptr, nullptr, args.data(), environ) == 0);
+  bool shearing = false;
+  for (int i = 0; i < 6000 && !shearing; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    std::ifstream status(killed / "status.json");
+    std::string text((std::istreambuf_iterator<char>(status)), std::istreambuf_iterator<char>());
+    shearing = text.find("\"shearing\"") != std::string::npos;
+  }
+  REQUIRE(shearing);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // several checkpoints into the shear (one every 0.06 s)
+  ::kill(pid, SIGKILL);
+  int wait_status = 0;
+  REQUIRE(::waitpid(pid, &wait_status, 0) == pid);
+  REQUIRE(WIFSIGNALED(wait_status));
+  REQUIRE(fs::exists(killed / "checkpoint.bin"));
+  CHECK_FALSE(fs::exists(killed / "summary.json"));
+
+  // A truncated copy is refused, naming the file; the checkpoint itself is untouched.
+  const fs::path cut = dir.path() / "cut";
+  fs::create_directories(cut);
+  const std::string bytes = slurp(killed / "checkpoint.bin");
+  std::ofstream(cut / "checkpoint.bin", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  const auto truncated = run_main({"run", "--resume", cut.string(), "--no-progress"});
+  CHECK(truncated.status == 2);
+  CHECK_THAT(truncated.err, Contains((cut / "checkpoint.bin").string()));
+
+  const auto resumed = run_main({"run", "--resume", killed.string(), "--no-progress", "--no-figures"});
+  INFO(resumed.err);
+  REQUIRE(resumed.status == 0);
+  CHECK(slurp(killed / "series.csv") == slurp(whole / "series.csv"));
+  CHECK(slurp(killed / "columns.csv") == slurp(whole / "columns.csv"));
+  for (const char* snap : {"start.csv", "shear-0.10mm.csv", "shear-0.20mm.csv", "final.csv"})
+    CHECK(slurp(killed / "snapshots" / snap) == slurp(whole / "snapshots" / snap));
+}
+
 // ---- interphase bands ----------------------------------------------------------------------------
 
 #include <array>       // here rather than at the top: this section is appended to a shared file
