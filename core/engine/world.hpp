@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <span>
 #include <sstream>
 #include <stdexcept>
@@ -457,12 +458,26 @@ class World {
         throw InstabilityError(s.str());
       }
     }
-    const double worst = max_overlap_ratio();
+    double worst = 0.0;
+    std::optional<TouchingContact> deepest;
+    for_each_contact([&](const TouchingContact& c) {
+      if (c.overlap / c.r_min > worst) {
+        worst = c.overlap / c.r_min;
+        deepest = c;
+      }
+    });
     if (worst > max_overlap_fraction) {
+      const auto* r = store_.template data<field::Radius>();
       std::ostringstream s;
-      s << "step " << steps_ << ": an overlap reached " << worst << " of the smaller radius of its contact "
-        << "(limit " << max_overlap_fraction << "); the critical step of the current contacts is "
-        << current_mode_steps().critical() << " s against dt = " << dt_ << " s: lower time.safety or dt";
+      s << "step " << steps_ << ": an overlap reached " << worst << " of the smaller radius of its contact (limit "
+        << max_overlap_fraction << "): particle " << id[deepest->i] << " (r = " << r[deepest->i] << " m at " << x[deepest->i] << ", "
+        << y[deepest->i] << ")";
+      if (deepest->wall >= 0)
+        s << " against wall " << deepest->wall << " (" << walls_[static_cast<std::size_t>(deepest->wall)].name << ")";
+      else
+        s << " and particle " << id[deepest->j] << " (r = " << r[deepest->j] << " m)";
+      s << "; the critical step of the current contacts is " << current_mode_steps().critical() << " s against dt = " << dt_
+        << " s: lower time.safety or dt if that is close, else the load crushes the grains (softer than the forces on them)";
       throw InstabilityError(s.str());
     }
   }
@@ -473,6 +488,7 @@ class World {
     double overlap, r_eff, r_min, spring_t, spring_r;
     ContactBody body_i, body_j;  ///< body_j is empty (a wall) for wall contacts
     std::int32_t wall;           ///< the wall's index, or -1 for a pair of particles
+    std::size_t i, j;            ///< the particles' indices (j = i for a wall contact)
   };
 
   /// Calls f(TouchingContact) for every touching pair and wall contact of the current state.
@@ -492,7 +508,7 @@ class World {
                         r[i] * r[j] / (r[i] + r[j]), std::min(r[i], r[j]),
                         Model::has_friction ? neighbours_.spring_t()[k] : 0.0,
                         Model::has_rolling ? neighbours_.spring_r()[k] : 0.0, body_of(i, r[i] - 0.5 * overlap),
-                        body_of(j, r[j] - 0.5 * overlap), -1});
+                        body_of(j, r[j] - 0.5 * overlap), -1, i, j});
     }
     for (const auto& c : wall_contacts_) {
       const auto i = static_cast<std::size_t>(index_of_tag(c.tag));
@@ -500,7 +516,7 @@ class World {
       SegmentContact g;
       if (!wall_feature_contact(w, c.feature, x[i], y[i], r[i], g)) continue;
       f(TouchingContact{table_(static_cast<std::size_t>(mat[i]), static_cast<std::size_t>(w.segment_material[owner_segment(w, c.feature)])),
-                        g.overlap, r[i], r[i], c.spring_t, c.spring_r, body_of(i, r[i] - g.overlap), ContactBody{}, c.wall});
+                        g.overlap, r[i], r[i], c.spring_t, c.spring_r, body_of(i, r[i] - g.overlap), ContactBody{}, c.wall, i, i});
     }
   }
 

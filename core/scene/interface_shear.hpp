@@ -316,7 +316,7 @@ class InterfaceShearTest {
       for (std::int32_t b = a; b < 3; ++b) table.set(static_cast<std::size_t>(a), static_cast<std::size_t>(b), make_pair_params(m, m, 0.0, 0.0));
     Model model;
     if constexpr (std::is_same_v<typename Model::damping_slot, ViscousDamping>) model.damping = {s.damping_normal, s.damping_tangential};
-    World<Model> w(model, {m, m, m}, table);
+    World<Model> w(model, {m, m, m}, table, s.mass);
     w.set_reorder_every(20);
     return w;
   }

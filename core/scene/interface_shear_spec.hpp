@@ -6,6 +6,7 @@
 #include <optional>
 #include <vector>
 
+#include "../engine/mass_model.hpp"
 #include "surface.hpp"
 
 namespace interphase::scene {
@@ -37,6 +38,7 @@ struct InterfaceShearSpec {
   double target_porosity = 0.12;
   // Materials and contacts (section 3.3.1).
   double density = 2650.0, shear_modulus = 29.0e9, poisson = 0.3;
+  MassModel mass = MassModel::disk;  ///< disk: pi r^2 rho (a disk 1 m thick, PFC2D's); sphere: 4/3 pi r^3 rho
   double friction_particles = 0.5;
   double friction_boundary = 0.9;   ///< rough surface, top and side walls
   double friction_dead_zone = 0.0;
@@ -44,7 +46,12 @@ struct InterfaceShearSpec {
   double rolling_friction = 0.1;       ///< mu_r (the paper does not state its value)
   bool rolling = true;  ///< rolling resistance (EPSD) on
   double damping_normal = 1.0, damping_tangential = 1.0;
-  double thickness = 0.0;  ///< out-of-plane thickness for stresses; 0 = one D50
+  /// Out-of-plane thickness that turns stresses into forces, m; 0 = one D50. The paper's model
+  /// is PFC2D's: disks of unit thickness (1 m, with disk masses below), which at 100 kPa press
+  /// on each other 1/D50 = 1,430 times harder than disks one D50 thick. Hertz overlaps grow
+  /// with that force, and with them the packing density (porosity 0.12) and the softness the
+  /// paper's stress-displacement curves show (README, "The interface shear test").
+  double thickness = 1.0;
   double density_scaling = 1.0;
   // Loading.
   double normal_stress = 100.0e3;
@@ -61,7 +68,7 @@ struct InterfaceShearSpec {
   double checkpoint_minutes = 10.0;  ///< wall time between checkpoints while shearing; 0 = none
   double servo_relaxation = 0.5;     ///< alpha of the servo: fraction of the stress error corrected per step
   // Preparation.
-  double expected_porosity = 0.17;       ///< what preparation reaches when target_porosity cannot be
+  double expected_porosity = 0.13;       ///< what preparation reaches when target_porosity cannot be
   double growth_porosity = 0.32;         ///< the grains grow to full size in a box this loose
   double initial_radius_fraction = 0.6;  ///< radii start at this fraction of their size
   double growth_per_step = 2.0e-5;       ///< relative radius growth per step before the grains jam
@@ -70,6 +77,10 @@ struct InterfaceShearSpec {
   double expansion_stress_factor = 5.0;  ///< expansion stops early at this multiple of the target stress
   double consolidation_tolerance = 0.01;  ///< |sigma - target| / target to accept consolidation
   double unbalanced_force_limit = 0.02;   ///< mean unbalanced force / mean contact force
+  /// The run stops (exit status 3) when an overlap exceeds this fraction of the smaller radius:
+  /// past it Hertz's law describes nothing. With unit-thickness disks, single contacts at the
+  /// leading asperity reach half the radius in a stable run.
+  double max_overlap_fraction = 0.9;
   std::int64_t max_preparation_steps = 800000;  // an upper bound: preparation stops once it has settled
 
   [[nodiscard]] double d50() const noexcept { return 0.5 * (d_min + d_max); }

@@ -298,7 +298,7 @@ class ShearRun {
   /// contacts' critical step has shrunk so far that dt exceeds `safety` of it by half again.
   void monitor_stiffness() {
     const auto& world = test_->world();
-    world.check_health();
+    world.check_health(spec_.max_overlap_fraction);
     const double now = world.current_mode_steps().critical();
     record_.smallest_critical = std::min(record_.smallest_critical, now);
     if (!record_.stiffness_warned && std::isfinite(now) && world.time_step() > 1.5 * spec_.safety * now) {

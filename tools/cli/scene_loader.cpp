@@ -421,15 +421,16 @@ void check_friction_coverage(const Ctx& c, const SceneSpec& spec,
 // ---- [interface_shear] ----------------------------------------------------------------------
 
 constexpr std::array<std::string_view, 1> interface_top_keys{"interface_shear"};
-constexpr std::array<std::string_view, 21> interface_keys{
+constexpr std::array<std::string_view, 22> interface_keys{
     "length", "height", "dead_zone", "normal_stress", "shear_velocity", "target_inertial_number",
     "quasi_static_limit", "shear_displacement", "snapshots", "columns", "column_width_d50", "density_scaling",
-    "thickness", "safety", "output_interval", "checkpoint_minutes", "surface", "sample", "material", "contact",
+    "thickness", "safety", "output_interval", "checkpoint_minutes", "max_overlap_fraction", "surface", "sample", "material", "contact",
     "preparation"};
 constexpr std::array<std::string_view, 11> surface_keys{
     "kind", "rt_d50", "sw_d50", "sr_d50", "apex", "height_spread", "width_spread", "spacing_spread", "skew", "seed", "profile"};
 constexpr std::array<std::string_view, 4> sample_keys{"d_min", "d_max", "seed", "porosity"};
-constexpr std::array<std::string_view, 3> is_material_keys{"density", "shear_modulus", "poisson"};
+constexpr std::array<std::string_view, 4> is_material_keys{"density", "shear_modulus", "poisson", "mass"};
+constexpr std::array<Choice<MassModel>, 2> body_masses{{{"sphere", MassModel::sphere}, {"disk", MassModel::disk}}};
 constexpr std::array<std::string_view, 8> contact_keys{
     "rolling", "friction_particles", "friction_boundary", "friction_dead_zone", "friction_preparation",
     "rolling_friction", "damping_normal", "damping_tangential"};
@@ -499,6 +500,7 @@ scene::InterfaceShearSpec read_interface_shear(const Ctx& c, const toml::table& 
   num(t, "column_width_d50", s.column_width_d50, positive);
   num(t, "density_scaling", s.density_scaling, positive);
   num(t, "thickness", s.thickness, non_negative);
+  num(t, "max_overlap_fraction", s.max_overlap_fraction, zero_to_one);
   num(t, "safety", s.safety, zero_to_one);
   num(t, "output_interval", s.output_interval, positive);
   num(t, "checkpoint_minutes", s.checkpoint_minutes, non_negative);
@@ -532,6 +534,7 @@ scene::InterfaceShearSpec read_interface_shear(const Ctx& c, const toml::table& 
   num(mt, "density", s.density, positive);
   num(mt, "shear_modulus", s.shear_modulus, positive);
   num(mt, "poisson", s.poisson, poisson_range);
+  s.mass = mt.opt("mass", mt.choice(body_masses)).value_or(s.mass);
 
   const Table ct = t.table("contact", contact_keys);
   s.rolling = ct.opt("rolling", ct.choice(rolling_models)).value_or(scene::RollingModel::epsd) == scene::RollingModel::epsd;
