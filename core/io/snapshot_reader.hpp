@@ -46,7 +46,14 @@ struct LammpsOptions {
 
 namespace detail {
 
-[[nodiscard]] inline std::string quoted(std::string_view s) { return "\"" + std::string(s) + "\""; }
+[[nodiscard]] inline std::string quoted(std::string_view s) {
+  std::string out;  // appended, not "\"" + s + "\"": GCC 12 misreports that as overlapping (-Wrestrict)
+  out.reserve(s.size() + 2);
+  out += '"';
+  out += s;
+  out += '"';
+  return out;
+}
 
 [[noreturn]] inline void fail(const std::string& file, std::size_t line, std::string_view column, std::string_view reason) {
   std::string msg = file;

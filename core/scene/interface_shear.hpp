@@ -56,7 +56,8 @@ struct PreparationReport {
 template <class Model>
 class InterfaceShearTest {
  public:
-  static constexpr std::int32_t grain = 0, boundary = 1, dead = 2;
+  /// Materials: the grains, the top and side walls, the dead zones and the rough section.
+  static constexpr std::int32_t grain = 0, walls = 1, dead = 2, rough = 3;
   static constexpr std::size_t lower_wall = 0, top_wall = 1, left_wall = 2, right_wall = 3;
 
   explicit InterfaceShearTest(InterfaceShearSpec spec) : spec_(std::move(spec)), world_(make_world(spec_)) {
@@ -92,7 +93,7 @@ class InterfaceShearTest {
   /// reached is reported.
   template <class Progress>
   void prepare(Progress&& progress) {
-    set_friction(spec_.friction_preparation, spec_.friction_preparation, spec_.friction_preparation);
+    set_friction(spec_.friction_preparation, spec_.friction_preparation, spec_.friction_preparation, spec_.friction_preparation);
     choose_time_step();
     world_.initialise();
     double fraction = spec_.initial_radius_fraction;
@@ -129,7 +130,7 @@ class InterfaceShearTest {
     preparation_.expansion_steps = s;
     preparation_.radius_fraction = fraction;
     const std::int64_t dense = consolidate(s, progress, "consolidating (reduced friction)");
-    set_friction(spec_.friction_particles, spec_.friction_boundary, spec_.friction_dead_zone);
+    set_friction(spec_.friction_particles, spec_.friction_surface, spec_.friction_walls, spec_.friction_dead_zone);
     const std::int64_t settled = consolidate(s + dense, progress, "consolidating");
     preparation_.consolidation_steps = dense + settled;
     preparation_.porosity = porosity();
@@ -311,21 +312,23 @@ class InterfaceShearTest {
  private:
   static World<Model> make_world(const InterfaceShearSpec& s) {
     const ElasticMaterial m{s.density * s.density_scaling, s.shear_modulus, s.poisson};
-    PairTable table(3);
-    for (std::int32_t a = 0; a < 3; ++a)
-      for (std::int32_t b = a; b < 3; ++b) table.set(static_cast<std::size_t>(a), static_cast<std::size_t>(b), make_pair_params(m, m, 0.0, 0.0));
+    PairTable table(4);
+    for (std::int32_t a = 0; a < 4; ++a)
+      for (std::int32_t b = a; b < 4; ++b) table.set(static_cast<std::size_t>(a), static_cast<std::size_t>(b), make_pair_params(m, m, 0.0, 0.0));
     Model model;
     if constexpr (std::is_same_v<typename Model::damping_slot, ViscousDamping>) model.damping = {s.damping_normal, s.damping_tangential};
-    World<Model> w(model, {m, m, m}, table, s.mass);
+    World<Model> w(model, {m, m, m, m}, table, s.mass);
     w.set_reorder_every(20);
     return w;
   }
 
-  void set_friction(double particles, double boundary_mu, double dead_mu) {
+  void set_friction(double particles, double surface_mu, double walls_mu, double dead_mu) {
     const auto& m = world_.materials()[0];
+    const auto rolling = [&](double mu) { return mu > 0.0 ? spec_.rolling_friction : 0.0; };
     world_.set_pair_params(grain, grain, make_pair_params(m, m, particles, spec_.rolling_friction));
-    world_.set_pair_params(grain, boundary, make_pair_params(m, m, boundary_mu, spec_.rolling_friction));
-    world_.set_pair_params(grain, dead, make_pair_params(m, m, dead_mu, dead_mu > 0.0 ? spec_.rolling_friction : 0.0));
+    world_.set_pair_params(grain, rough, make_pair_params(m, m, surface_mu, rolling(surface_mu)));
+    world_.set_pair_params(grain, walls, make_pair_params(m, m, walls_mu, rolling(walls_mu)));
+    world_.set_pair_params(grain, dead, make_pair_params(m, m, dead_mu, rolling(dead_mu)));
   }
 
   /// The lower boundary is one polyline: a run-out, the left dead zone, the rough section, the
@@ -365,14 +368,14 @@ class InterfaceShearTest {
     ys.push_back(0.0);
     rough_ = {1, surface_.size()};
     Wall lower = Wall::polyline("lower", xs, ys, dead);
-    for (std::size_t j = rough_[0]; j < rough_[1]; ++j) lower.segment_material[j] = boundary;
+    for (std::size_t j = rough_[0]; j < rough_[1]; ++j) lower.segment_material[j] = rough;
     world_.add_wall(std::move(lower));
     // The top wall spans the box and a little more; the side walls rise well above it and stop
     // a small gap above the dead zones, which slide beneath them.
     const double gap = 0.05 * s.d_min;
-    world_.add_wall(Wall::polyline("top", {-s.d_max, s.length + s.d_max}, {growth_height(), growth_height()}, boundary));
-    world_.add_wall(Wall::polyline("left", {0.0, 0.0}, {3.0 * s.height, gap}, boundary));
-    world_.add_wall(Wall::polyline("right", {s.length, s.length}, {gap, 3.0 * s.height}, boundary));
+    world_.add_wall(Wall::polyline("top", {-s.d_max, s.length + s.d_max}, {growth_height(), growth_height()}, walls));
+    world_.add_wall(Wall::polyline("left", {0.0, 0.0}, {3.0 * s.height, gap}, walls));
+    world_.add_wall(Wall::polyline("right", {s.length, s.length}, {gap, 3.0 * s.height}, walls));
   }
 
   /// The box height the grains are placed and grown in: tall enough that at full size they
@@ -481,7 +484,7 @@ class InterfaceShearTest {
     const auto& p = world_.particles();
     const auto y = p.template get<field::Y>();
     const auto r = p.template get<field::Radius>();
-    const PairParams& params = world_.pair_table()(grain, boundary);
+    const PairParams& params = world_.pair_table()(grain, walls);
     // Only the top wall's few contacts, every step (for_each_contact would walk every pair);
     // the wall is one horizontal segment wider than the box, so its distance is y_wall - y.
     for (const auto& c : world_.wall_contacts()) {

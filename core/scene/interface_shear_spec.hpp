@@ -40,10 +40,17 @@ struct InterfaceShearSpec {
   double density = 2650.0, shear_modulus = 29.0e9, poisson = 0.3;
   MassModel mass = MassModel::disk;  ///< disk: pi r^2 rho (a disk 1 m thick, PFC2D's); sphere: 4/3 pi r^3 rho
   double friction_particles = 0.5;
-  double friction_boundary = 0.9;   ///< rough surface, top and side walls
+  /// The paper's "particle to surface asperity friction coefficient 0.05": the faces of the
+  /// rough section are nearly frictionless, so the interface resists by the asperities' slopes
+  /// (a face at 11 degrees, surface B's, then mobilises about tan(11 + 3) = 0.25; the paper
+  /// reports 0.215) and, on steep ones, by the grains locked in the valleys.
+  double friction_surface = 0.05;
+  double friction_walls = 0.9;      ///< top and side walls (the paper's particle-boundary 0.9)
   double friction_dead_zone = 0.0;
   double friction_preparation = 0.05;  ///< all contacts during radius expansion
-  double rolling_friction = 0.1;       ///< mu_r (the paper does not state its value)
+  /// mu_r of the EPSD model. The paper (Wang et al. 2004's model) gives no value; 0.15 makes
+  /// Simulation A's first peak 0.57 against the paper's 0.58 (0.48 at 0.1, 0.61 at 0.2).
+  double rolling_friction = 0.15;
   bool rolling = true;  ///< rolling resistance (EPSD) on
   double damping_normal = 1.0, damping_tangential = 1.0;
   /// Out-of-plane thickness that turns stresses into forces, m; 0 = one D50. The paper's model

@@ -1379,3 +1379,123 @@ base = "shear.toml"
   CHECK(nothing.status == 2);
   CHECK_THAT(nothing.err, Contains("holds no sweep"));
 }
+
+// ---- stiff and soft grains ------------------------------------------------------------------------
+
+#include "interphase/core/io/snapshot_reader.hpp"
+#include "interphase/kernels/viscous_damping.hpp"
+
+namespace {
+/// The largest value of a column of series.csv (after the header), and its last value.
+std::pair<double, double> column_extremes(const std::string& csv, const std::string& name) {
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  std::size_t col = 0;
+  {
+    std::istringstream h(line);
+    std::string f;
+    for (std::size_t i = 0; std::getline(h, f, ','); ++i)
+      if (f == name) col = i;
+  }
+  double largest = 0.0, last = 0.0;
+  while (std::getline(in, line)) {
+    std::istringstream r(line);
+    std::string f;
+    for (std::size_t i = 0; std::getline(r, f, ','); ++i)
+      if (i == col) last = std::stod(f);
+    largest = std::max(largest, last);
+  }
+  return {largest, last};
+}
+}  // namespace
+
+TEST_CASE("From G = 1e6 to 1e12 Pa with dt = auto, impacts return the damping ratio's restitution and a settling packing stays stable",
+          "[cli][stability][slow]") {
+  const double zeta = 0.3;
+  const double expected = interphase::restitution_for_damping_ratio(zeta);
+  std::vector<double> restitutions;
+  for (const double g : {1e6, 1e8, 1e10, 1e12}) {
+    INFO("G = " << g);
+    const TempDir dir;
+    std::ostringstream m;
+    m << "[[materials]]\nname = \"grain\"\ndensity = 2650.0\nshear_modulus = " << g
+      << "\npoisson = 0.3\n\n[[friction]]\npair = [\"grain\", \"grain\"]\nsliding = 0.5\n";
+    const std::string material = m.str();
+    // Two grains head-on at 1 m/s: the automatic step must resolve the impact at every stiffness.
+    std::ostringstream model;
+    model << "[model]\ndamping_normal = " << zeta << "\n\n" << material;
+    const fs::path impact = dir.write("impact.toml", model.str() + R"(
+[[particles]]
+id = 1
+x = -0.00051
+y = 0.0
+radius = 0.0005
+vx = 0.5
+material = "grain"
+
+[[particles]]
+id = 2
+x = 0.00051
+y = 0.0
+radius = 0.0005
+vx = -0.5
+material = "grain"
+
+[time]
+duration = 0.002
+
+[output]
+every = 100
+)");
+    const fs::path out = dir.path() / "impact";
+    const auto r = run_main({"run", impact.string(), "--out", out.string(), "--no-progress"});
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    const auto final = interphase::io::read_snapshot(out / "snapshots" / "final.csv").snapshot;
+    REQUIRE(final.vx.size() == 2);
+    const std::size_t left = final.id[0] == 1 ? 0 : 1;
+    // At the automatic step (about ten steps per contact) the restitution comes back 3.6 % low
+    // at every stiffness; at t_c / 2000 it is within 1 % (test_contact.cpp).
+    const double e = final.vx[1 - left] - final.vx[left];
+    CHECK_THAT(e, Catch::Matchers::WithinRel(expected, 0.05));
+    restitutions.push_back(e);
+    const std::string series = slurp(out / "series.csv");
+    CHECK(column_extremes(series, "max_overlap_ratio").first < 0.2);
+
+    // Thirty grains dropped into a box: no energy growth, small overlaps, settled at the end.
+    std::ostringstream particles;
+    particles << "id,x,y,radius,material\n";
+    for (int k = 0; k < 30; ++k)
+      particles << k + 1 << ',' << 0.0015 + 0.0015 * (k % 6) + 0.0002 * (k / 6 % 2) << ',' << 0.001 + 0.0012 * (k / 6) << ','
+                << 0.0004 + 0.00005 * (k % 3) << ",grain\n";
+    dir.write("grains.csv", particles.str());
+    std::ostringstream gravity;
+    gravity << "[model]\ndamping_normal = 0.3\ndamping_tangential = 0.3\ngravity = [0.0, -9.81]\n\n" << material;
+    const fs::path settle = dir.write("settle.toml", gravity.str() + R"(
+[particles_file]
+path = "grains.csv"
+
+[[walls]]
+points = [[0.0, 0.012], [0.0, 0.0], [0.011, 0.0], [0.011, 0.012]]
+material = "grain"
+
+[time]
+duration = 0.08
+
+[output]
+every = 200
+)");
+    const fs::path settled = dir.path() / "settle";
+    const auto s = run_main({"run", settle.string(), "--out", settled.string(), "--no-progress", "--threads", "1"});
+    INFO(s.err);
+    REQUIRE(s.status == 0);
+    const std::string rows = slurp(settled / "series.csv");
+    const auto [kinetic_max, kinetic_end] = column_extremes(rows, "kinetic_energy_j");
+    CHECK(kinetic_end < 0.05 * kinetic_max);
+    CHECK(column_extremes(rows, "max_overlap_ratio").first < 0.1);
+  }
+  // The same restitution over six decades of stiffness: the automatic step scales with it.
+  const auto [lo, hi] = std::minmax_element(restitutions.begin(), restitutions.end());
+  CHECK(*hi - *lo < 0.01 * expected);
+}

@@ -90,7 +90,7 @@ TEST_CASE("The interface shear box has its rough section between frictionless de
   const auto [first, last] = test.rough_segments();
   for (std::size_t j = 0; j < lower.segments(); ++j) {
     const bool rough = j >= first && j < last;
-    CHECK(lower.segment_material[j] == (rough ? InterfaceShearTest<FullModel>::boundary : InterfaceShearTest<FullModel>::dead));
+    CHECK(lower.segment_material[j] == (rough ? InterfaceShearTest<FullModel>::rough : InterfaceShearTest<FullModel>::dead));
     if (rough) CHECK(lower.x[j] >= s.dead_zone - 1e-12);
     if (rough) CHECK(lower.x[j + 1] <= s.length - s.dead_zone + 1e-12);
   }

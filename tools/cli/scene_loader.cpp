@@ -431,8 +431,8 @@ constexpr std::array<std::string_view, 11> surface_keys{
 constexpr std::array<std::string_view, 4> sample_keys{"d_min", "d_max", "seed", "porosity"};
 constexpr std::array<std::string_view, 4> is_material_keys{"density", "shear_modulus", "poisson", "mass"};
 constexpr std::array<Choice<MassModel>, 2> body_masses{{{"sphere", MassModel::sphere}, {"disk", MassModel::disk}}};
-constexpr std::array<std::string_view, 8> contact_keys{
-    "rolling", "friction_particles", "friction_boundary", "friction_dead_zone", "friction_preparation",
+constexpr std::array<std::string_view, 9> contact_keys{
+    "rolling", "friction_particles", "friction_surface", "friction_walls", "friction_dead_zone", "friction_preparation",
     "rolling_friction", "damping_normal", "damping_tangential"};
 constexpr std::array<std::string_view, 10> preparation_keys{
     "initial_radius_fraction", "growth_per_step", "growth_porosity", "jamming_stress_fraction", "inertial_number",
@@ -539,7 +539,8 @@ scene::InterfaceShearSpec read_interface_shear(const Ctx& c, const toml::table& 
   const Table ct = t.table("contact", contact_keys);
   s.rolling = ct.opt("rolling", ct.choice(rolling_models)).value_or(scene::RollingModel::epsd) == scene::RollingModel::epsd;
   num(ct, "friction_particles", s.friction_particles, non_negative);
-  num(ct, "friction_boundary", s.friction_boundary, non_negative);
+  num(ct, "friction_surface", s.friction_surface, non_negative);
+  num(ct, "friction_walls", s.friction_walls, non_negative);
   num(ct, "friction_dead_zone", s.friction_dead_zone, non_negative);
   num(ct, "friction_preparation", s.friction_preparation, non_negative);
   num(ct, "rolling_friction", s.rolling_friction, non_negative);
