@@ -526,6 +526,9 @@ std::string slurp(const fs::path& p) {
   s << in.rdbuf();
   return s.str();
 }
+
+/// tests/cli/tiny-shear.toml: the small interface shear test (about 10 s a run).
+std::string tiny_shear() { return slurp(INTERPHASE_TINY_SHEAR); }
 }  // namespace
 
 TEST_CASE("interphase run writes the summary, series, trajectory and snapshots of the contract", "[cli][run]") {
@@ -772,18 +775,7 @@ TEST_CASE("interphase strain --help names the options and the default output", "
 
 TEST_CASE("interphase run of a small interface shear test writes the contract's files and keys", "[cli][run][slow]") {
   const TempDir dir;
-  const fs::path file = dir.write("shear.toml", R"([interface_shear]
-length = 0.016
-height = 0.008
-dead_zone = 0.003
-shear_displacement = 0.0002
-shear_velocity = 0.02
-snapshots = [0.0001, 0.0002]
-output_interval = 0.00002
-
-[interface_shear.preparation]
-max_steps = 60000
-)");
+  const fs::path file = dir.write("shear.toml", tiny_shear());
   const fs::path out = dir.path() / "out";
   const auto r = run_main({"run", file.string(), "--out", out.string(), "--no-progress"});
   INFO(r.err);
@@ -846,27 +838,16 @@ extern char** environ;
 TEST_CASE("An interface shear run killed with SIGKILL mid-shear resumes to the same outputs, to the byte; a truncated checkpoint is refused",
           "[cli][run][slow]") {
   const TempDir dir;
-  const fs::path file = dir.write("shear.toml", R"([interface_shear]
-length = 0.016
-height = 0.008
-dead_zone = 0.003
-shear_displacement = 0.0002
-shear_velocity = 0.02
-snapshots = [0.0001, 0.0002]
-output_interval = 0.00002
-checkpoint_minutes = 0.001
-
-[interface_shear.preparation]
-max_steps = 60000
-)");
+  const fs::path file = dir.write("shear.toml", tiny_shear());
+  const std::string often = "interface_shear.checkpoint_minutes=0.001";  // a checkpoint every 0.06 s
   const fs::path whole = dir.path() / "whole";
-  REQUIRE(run_main({"run", file.string(), "--out", whole.string(), "--no-progress", "--no-figures"}).status == 0);
+  REQUIRE(run_main({"run", file.string(), "--out", whole.string(), "--no-progress", "--no-figures", "--set", often}).status == 0);
 
   // The same run as a process of its own, killed (no chance to clean up) while it is shearing,
   // after it has rewritten its checkpoint a few times since preparation ended.
   const fs::path killed = dir.path() / "killed";
   std::vector<std::string> argv{INTERPHASE_PROGRAM_PATH, "run", file.string(), "--out", killed.string(), "--no-progress",
-                                "--no-figures", "--status-file", (killed / "status.json").string()};
+                                "--no-figures", "--set", often, "--status-file", (killed / "status.json").string()};
   std::vector<char*> args;
   for (auto& a : argv) args.push_back(a.data());
   args.push_back(nullptr);
@@ -1140,22 +1121,9 @@ TEST_CASE("interphase bands with bad input returns 2, names the file and the rea
 #include "sweep_file.hpp"
 
 namespace {
-/// The small interface shear test of the [slow] run test above, about 10 s a case.
-const std::string tiny_shear = R"([interface_shear]
-length = 0.016
-height = 0.008
-dead_zone = 0.003
-shear_displacement = 0.0002
-shear_velocity = 0.02
-snapshots = [0.0001, 0.0002]
-output_interval = 0.00002
-
-[interface_shear.preparation]
-max_steps = 60000
-)";
 
 std::string sweep_error(const TempDir& dir, const std::string& sweep) {
-  dir.write("shear.toml", tiny_shear);
+  dir.write("shear.toml", tiny_shear());
   const fs::path file = dir.write("sweep.toml", sweep);
   try {
     (void)interphase::cli::load_sweep(file);
@@ -1169,7 +1137,7 @@ std::string sweep_error(const TempDir& dir, const std::string& sweep) {
 
 TEST_CASE("A sweep file's cases are the product of its varied keys, first key outermost", "[cli][sweep]") {
   const TempDir dir;
-  dir.write("shear.toml", tiny_shear);
+  dir.write("shear.toml", tiny_shear());
   const fs::path file = dir.write("group.toml", R"([sweep]
 base = "shear.toml"
 threads = 2
@@ -1209,7 +1177,7 @@ safety = { from = 0.1, to = 0.3, step = 0.1 }
 
 TEST_CASE("A sweep with no varied key has one case; a string value is named by its file stem", "[cli][sweep]") {
   const TempDir dir;
-  dir.write("shear.toml", tiny_shear);
+  dir.write("shear.toml", tiny_shear());
   dir.write("a.csv", "x,y\n0,0\n0.001,0.0005\n0.002,0\n");
   dir.write("b.csv", "x,y\n0,0\n0.001,0.0002\n0.002,0\n");
   const auto one = interphase::cli::load_sweep(dir.write("one.toml", "[sweep]\nbase = \"shear.toml\"\n"));
@@ -1273,7 +1241,7 @@ TEST_CASE("Each kind of bad sweep file is an InputError naming the file, line, k
 TEST_CASE("interphase sweep refuses bad options and a base scene that is not an interface shear test, writing nothing",
           "[cli][sweep][input]") {
   const TempDir dir;
-  dir.write("shear.toml", tiny_shear);
+  dir.write("shear.toml", tiny_shear());
   const fs::path file = dir.write("sweep.toml", "[sweep]\nbase = \"shear.toml\"\n[sweep.vary]\n\"interface_shear.height\" = [0.008, 0.01]\n");
   const fs::path out = dir.path() / "out";
   for (const auto& [args, fragment] : std::vector<std::pair<std::vector<std::string>, std::string>>{
@@ -1303,7 +1271,7 @@ TEST_CASE("interphase sweep runs its cases two at a time, skips finished ones, r
           "[cli][sweep][slow]") {
   ::setenv("INTERPHASE_PROGRAM", INTERPHASE_PROGRAM_PATH, 1);  // the cases run the real program, not this test
   const TempDir dir;
-  dir.write("shear.toml", tiny_shear);
+  dir.write("shear.toml", tiny_shear());
   const fs::path file = dir.write("sweep.toml", R"([sweep]
 title = "asperity height"
 base = "shear.toml"

@@ -69,18 +69,7 @@ for _ in $(seq 100); do sinfo -h -o %T 2>/dev/null | grep -q idle && break; slee
 sinfo -h -o %T | grep -q idle || { tail -20 "$work/slurmctld.log" "$work/slurmd.log"; echo "FAILED: the node did not come up"; exit 1; }
 
 # Two tiny interface shear cases (about 20 s each).
-cat > "$work/shear.toml" <<'TOML'
-[interface_shear]
-length = 0.016
-height = 0.008
-dead_zone = 0.003
-shear_displacement = 0.0002
-shear_velocity = 0.02
-snapshots = [0.0001, 0.0002]
-output_interval = 0.00002
-[interface_shear.preparation]
-max_steps = 60000
-TOML
+cp "$(dirname "${BASH_SOURCE[0]}")/../cli/tiny-shear.toml" "$work/shear.toml"
 cat > "$work/sweep.toml" <<'TOML'
 [sweep]
 base = "shear.toml"

@@ -5,7 +5,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <limits>
@@ -27,6 +26,7 @@
 #include "progress.hpp"
 #include "run_layout.hpp"
 #include "run_status.hpp"
+#include "stop_request.hpp"
 #include "run_scene.hpp"
 #include "scene_loader.hpp"
 
@@ -49,28 +49,6 @@ constexpr const char* checkpoint_name = "checkpoint.bin";
 /// instead of being misread.
 constexpr const char* checkpoint_format = "interface shear checkpoint, layout 3";
 constexpr int exit_interrupted = 130;
-
-// SIGINT and SIGTERM ask the shear loop to stop at the next row and write a checkpoint.
-volatile std::sig_atomic_t interrupt_requested = 0;
-extern "C" void request_interrupt(int) { interrupt_requested = 1; }
-
-/// Installs the handlers for the lifetime of a run and puts the previous ones back.
-class InterruptGuard {
- public:
-  InterruptGuard() : int_(std::signal(SIGINT, request_interrupt)), term_(std::signal(SIGTERM, request_interrupt)) {
-    interrupt_requested = 0;
-  }
-  InterruptGuard(const InterruptGuard&) = delete;
-  InterruptGuard& operator=(const InterruptGuard&) = delete;
-  ~InterruptGuard() {
-    std::signal(SIGINT, int_);
-    std::signal(SIGTERM, term_);
-  }
-
- private:
-  void (*int_)(int);
-  void (*term_)(int);
-};
 
 void append_row(std::string& out, const ShearState& s) {
   append_number(out, s.step);
@@ -228,7 +206,7 @@ class ShearRun {
 
     // From here on an interrupt stops at the next row with a checkpoint; during preparation it
     // ends the process at once (preparation is deterministic, so a rerun gives the same sample).
-    InterruptGuard guard;
+    const StopRequest interrupt;  // the shear loop stops at the next row and writes a checkpoint
     const auto shear_start = clock::now();
     auto last_checkpoint = shear_start;
     bool stopped = false;
@@ -252,7 +230,7 @@ class ShearRun {
             monitor_stiffness();
             const auto now = clock::now();
             const bool due = spec_.checkpoint_minutes > 0.0 && seconds(now - last_checkpoint) >= 60.0 * spec_.checkpoint_minutes;
-            stopped = interrupt_requested != 0 ||
+            stopped = interrupt.requested() ||
                       (options_.stop_at && test.shear_displacement() >= *options_.stop_at - 1e-15 && !test.finished());
             if (due || stopped) {
               write_checkpoint(seconds(now - shear_start));
@@ -272,11 +250,11 @@ class ShearRun {
     write_series();
     if (stopped) {
       status_.update({"stopped", 1e3 * test.shear_displacement(), 1e3 * spec_.shear_displacement});
-      std::cerr << "interphase: " << (interrupt_requested ? "interrupted" : "stopped") << " at "
+      std::cerr << "interphase: " << (interrupt.requested() ? "interrupted" : "stopped") << " at "
                 << mm_label(1e3 * test.shear_displacement()) << " mm of shear; the outputs so far and "
                 << (out_ / checkpoint_name).string() << " are written; finish with: interphase run --resume "
                 << out_.string() << "\n";
-      return interrupt_requested ? exit_interrupted : 0;
+      return interrupt.requested() ? exit_interrupted : 0;
     }
     io::write_snapshot_csv(out_ / "snapshots" / "final.csv", io::snapshot_of(world));
     record_.shear_seconds += seconds(clock::now() - shear_start);

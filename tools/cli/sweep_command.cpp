@@ -28,6 +28,7 @@
 #include "run_layout.hpp"
 #include "run_status.hpp"
 #include "shell_quote.hpp"
+#include "stop_request.hpp"
 #include "sweep_file.hpp"
 
 extern char** environ;
@@ -41,27 +42,6 @@ using nlohmann::json;
 constexpr int exit_internal = 1;
 constexpr int exit_unstable = 3;
 constexpr int exit_interrupted = 130;
-
-volatile std::sig_atomic_t sweep_interrupted = 0;
-extern "C" void request_sweep_stop(int) { sweep_interrupted = 1; }
-
-/// SIGINT and SIGTERM for the lifetime of a sweep, the previous handlers put back after.
-class SweepSignals {
- public:
-  SweepSignals() : int_(std::signal(SIGINT, request_sweep_stop)), term_(std::signal(SIGTERM, request_sweep_stop)) {
-    sweep_interrupted = 0;
-  }
-  SweepSignals(const SweepSignals&) = delete;
-  SweepSignals& operator=(const SweepSignals&) = delete;
-  ~SweepSignals() {
-    std::signal(SIGINT, int_);
-    std::signal(SIGTERM, term_);
-  }
-
- private:
-  void (*int_)(int);
-  void (*term_)(int);
-};
 
 /// The program each case runs: $INTERPHASE_PROGRAM, else this one.
 fs::path program_path() {
@@ -426,7 +406,7 @@ int run_sweep(const SweepArgs& args, std::ostream& out) {
       << " at a time, " << threads << (threads == 1 ? " thread" : " threads") << " each\n"
       << std::flush;
 
-  const SweepSignals signals;
+  const StopRequest interrupt;
   std::vector<Running> running;
   std::map<std::size_t, int> exits;
   Progress progress(!args.no_progress, 1);
@@ -435,9 +415,9 @@ int run_sweep(const SweepArgs& args, std::ostream& out) {
   const bool figures = !args.no_figures;
   bool forwarded = false;
   while (next < queue.size() || !running.empty()) {
-    while (sweep_interrupted == 0 && next < queue.size() && running.size() < static_cast<std::size_t>(args.jobs))
+    while (!interrupt.requested() && next < queue.size() && running.size() < static_cast<std::size_t>(args.jobs))
       running.push_back(launch(sweep, queue[next++], dir, threads, stop_at, figures));
-    if (sweep_interrupted != 0 && !forwarded) {
+    if (interrupt.requested() && !forwarded) {
       for (const auto& r : running) ::kill(r.pid, SIGTERM);  // each writes its checkpoint and stops
       forwarded = true;
       next = queue.size();
@@ -482,9 +462,9 @@ int run_sweep(const SweepArgs& args, std::ostream& out) {
   int worst = 0;
   for (const auto& [index, code] : exits)
     if (code != 0 && code != exit_interrupted) worst = code == exit_unstable || worst == exit_unstable ? exit_unstable : exit_internal;
-  if (args.case_index >= 0) return sweep_interrupted != 0 ? exit_interrupted : (exits.empty() ? 0 : exits.begin()->second);
+  if (args.case_index >= 0) return interrupt.requested() ? exit_interrupted : (exits.empty() ? 0 : exits.begin()->second);
   collect(sweep, dir, figures, out);
-  if (sweep_interrupted != 0) {
+  if (interrupt.requested()) {
     std::cerr << "interphase: sweep interrupted; the running cases wrote checkpoints. Continue with the same command: "
                  "interphase sweep "
               << args.sweep_file << " --out " << dir.string() << "\n";
