@@ -240,6 +240,20 @@ def main(directory):
                       "Agrees." if max(wins, key=wins.get) == "theta_R" else "Disagrees: Roscoe's is not the most often closest."]
         lines.append("")
 
+    lines += ["## Known differences from the paper's model", "",
+              "- Contacts: the paper's PFC2D model is reproduced with its unit-thickness disks (forces 1/D50 times those "
+              "of disks one D50 thick, disk masses) and Hertz-Mindlin contacts with G = 29 GPa; its rolling resistance "
+              "(Wang et al. 2004) is replaced by the EPSD model (Ai et al. 2011) with mu_r = 0.15, calibrated on "
+              "Simulation A's peak because the paper gives no value.",
+              "- Irregular surfaces (group 4, surfaces E and F): heights, widths and gaps uniform about their means "
+              "(core/scene/surface.hpp), not the analytical method of the paper's Chapter 5, so a seed does not give "
+              "the paper's surface E.",
+              "- Measured surfaces (group 5): three synthetic profiles of a spiked geomembrane texture "
+              "(tools/scenes/profiles/make_profiles.py) stand in for the paper's stylus-profilometer traces.",
+              "- Band thickness: measured by a stated half-way rule on column 9 and on the strain field "
+              "(core/analysis/shear_band.hpp) at the first snapshot past twice the peak displacement; the paper reads "
+              "it from the figures.",
+              ""]
     path = os.path.join(directory, "REPRODUCTION.md")
     with open(path, "w") as f:
         f.write("\n".join(lines).replace("\n\n\n", "\n\n"))
