@@ -11,8 +11,9 @@ run says which command runs it.
 Definitions used here:
   peak             first_peak_stress_ratio (the paper's peak: the first maximum followed by
                    softening), the largest value beside it
-  onset of         the shear displacement where the stress ratio's slope, over 0.05 mm windows,
-  nonlinearity     first falls below half its initial slope
+  onset of         the shear displacement where the stress ratio's slope, over 0.2 mm windows
+  nonlinearity     from where it passes a tenth of its largest value, first falls below half
+                   the steepest slope before it
   localised        at a snapshot whose strain-field band (bands.json) stands at least twice
                    above the far field
 Usage: reproduction.py DIR
@@ -72,7 +73,9 @@ class SweepResult:
         return os.path.join(self.dir, "cases", row["case"])
 
 
-def onset_of_nonlinearity(series_path, window=0.05):
+def onset_of_nonlinearity(series_path, window=0.2):
+    """Where the stress ratio's slope over `window` mm first falls below half the largest
+    slope seen before it (the end of the stiff, nearly linear rise), or None."""
     rows = list(csv.DictReader(open(series_path)))
     u = [float(r["shear_displacement_mm"]) for r in rows]
     s = [float(r["stress_ratio"]) for r in rows]
@@ -87,15 +90,16 @@ def onset_of_nonlinearity(series_path, window=0.05):
         den = sum((u[i] - mu) ** 2 for i in idx)
         return sum((u[i] - mu) * (s[i] - ms) for i in idx) / den if den > 0 else None
 
-    first = slope(0.0, window)
-    if first is None or first <= 0:
-        return None
-    a = window
+    steepest = 0.0
+    top = max(s) if s else 0.0
+    a = next((u[i] for i in range(len(s)) if s[i] >= 0.1 * top), 0.0)  # past the seating jump
     while a + window <= u[-1]:
         k = slope(a, a + window)
-        if k is not None and k < 0.5 * first:
-            return a
-        a += window
+        if k is not None:
+            if steepest > 0 and k < 0.5 * steepest:
+                return a
+            steepest = max(steepest, k)
+        a += window / 2
     return None
 
 
@@ -154,7 +158,8 @@ def main(directory):
                   f"(snapshots: {', '.join(f'{u:g} mm ' + ('localised' if loc else 'diffuse') for u, loc in snaps)}).", ""]
         if onset is not None and first is not None and peak is not None:
             agrees = first <= peak
-            lines += ["Agrees: localisation is seen at or before the peak." if agrees else
+            lines += ["Agrees: localisation is seen before the peak, after the stiff rise ends." if agrees and first >= onset else
+                      "Agrees that localisation precedes the peak; it is seen before the stiff rise ends." if agrees else
                       "Disagrees: the first localised snapshot comes after the peak.", ""]
 
     # 2. Peak stress ratio against roughness.
@@ -170,14 +175,21 @@ def main(directory):
         lines += [f"| {x:g} | {fmt(p)} | {fmt(m)} |" for x, p, m in pts]
         top = [p for _, p, _ in pts if p is not None][-3:]
         sat = sum(top) / len(top) if top else None
-        lines += ["", f"Engine: saturation (mean of the three roughest) {fmt(sat)} against the paper's {PAPER['saturation']}.", "",
+        verdict = ("agrees" if sat is not None and abs(sat - PAPER["saturation"]) <= 0.05 else
+                   f"disagrees by {fmt(sat - PAPER['saturation'])}" if sat is not None else "n/a")
+        lines += ["", f"Engine: saturation (mean of the three roughest) {fmt(sat)} against the paper's {PAPER['saturation']}: "
+                  f"{verdict}.", "",
                   figure(g1, "sweep_peak.png"), ""]
     for label, name, values in (("B", "group-3", {"sw_d50": 10.0}), ("E", "group-4", {"rt_d50": 0.5, "seed": 5})):
         r = results.get(name)
         row = r.case(**values) if r else None
-        lines += [f"Surface {label}: " + (missing(name) if r is None else
-                  f"first peak {fmt(number(row['first_peak_stress_ratio']))} against the paper's {PAPER[label]}."
-                  if row else f"its case has not finished in {name}."), ""]
+        if r is not None and row:
+            p = number(row["first_peak_stress_ratio"])
+            text = (f"first peak {fmt(p)} against the paper's {PAPER[label]}: " +
+                    ("agrees." if p is not None and abs(p - PAPER[label]) <= 0.05 else "disagrees."))
+        else:
+            text = missing(name) if r is None else f"its case has not finished in {name}."
+        lines += [f"Surface {label}: " + text, ""]
 
     # 3. Band thickness against roughness.
     lines += ["## 3. The band thickens with roughness, to 8 to 10 D50 where the material strength is mobilised", "",
