@@ -226,6 +226,17 @@ def main(directory):
                 d50_mm = 1e3 * json.load(f)["d50_m"]
             lines.append(f"| {hm:g} | {hm / d50_mm:.0f} | {fmt(number(r['band_thickness_profile_d50']), 1)} | "
                          f"{fmt(number(r['band_thickness_strain_d50']), 1)} |")
+        pts = []
+        for r in sorted(h.finished, key=lambda r: number(r[k])):
+            with open(os.path.join(h.case_dir(r), "summary.json")) as f:
+                d50_mm = 1e3 * json.load(f)["d50_m"]
+            pts.append((1e3 * number(r[k]) / d50_mm, number(r["band_thickness_profile_d50"])))
+        tallest = pts[-1][1] if pts else None
+        full = next((hd for hd, th in pts if th is not None and tallest and th >= 0.8 * tallest), None)
+        if full is not None:
+            lines += ["", f"Engine: the column-9 band is within 20 % of the tallest sample's ({fmt(tallest, 1)} D50) from a "
+                      f"height of {full:.0f} D50 on; the paper: 40 D50. " +
+                      ("Agrees." if abs(full - PAPER["height_d50"]) <= 10 else "Disagrees.")]
         lines += ["", figure(h, "sweep_column9.png"), ""]
 
     # 5. Orientations.
