@@ -5,8 +5,9 @@ DIR holds sweep output directories (each with sweep.json and summary.csv, as
 `interphase sweep SWEEP.toml --out DIR/NAME` writes them), found by the names of the shipped
 sweeps: group-1 ... group-5 and height. Writes DIR/REPRODUCTION.md with one section per finding
 (the paper's statement and numbers, the engine's numbers, and whether they agree), linking
-each sweep's figures, which it draws first with sweep.py. A finding whose sweep has not been
-run says which command runs it.
+each sweep's figures, which it draws first with sweep.py, and DIR/figures/table31_peaks.png (the
+peak against the geometry, one panel per group of Table 3.1). A finding whose sweep has not
+been run says which command runs it.
 
 Definitions used here:
   peak             first_peak_stress_ratio (the paper's peak: the first maximum followed by
@@ -114,6 +115,33 @@ def localisation_snapshots(bands_path):
     return out
 
 
+def draw_table31(directory, results, panels):
+    """figures/table31_peaks.png: first peak against the varied geometry, one panel per group of
+    Table 3.1, the paper's material strength dashed; returns the Markdown image link."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    labels = {".rt_d50": "$R_t/D_{50}$ (group 1)", ".sr_d50": "$S_r/D_{50}$ (group 2)", ".sw_d50": "$S_w/D_{50}$ (group 3)"}
+    fig, axes = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 3.6), squeeze=False, sharey=True)
+    for ax, (name, suffix) in zip(axes[0], panels):
+        r = results[name]
+        k = r.key(suffix)
+        pts = sorted((number(row[k]), number(row["first_peak_stress_ratio"])) for row in r.finished)
+        pts = [p for p in pts if p[1] is not None]
+        ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", color="C0", label="engine, first peak")
+        ax.axhline(PAPER["saturation"], color="0.4", ls="--", lw=1, label="paper: material strength")
+        ax.set_xscale("log")
+        ax.set_xlabel(labels[suffix])
+        ax.grid(True, alpha=0.3)
+    axes[0][0].set_ylabel("peak stress ratio")
+    axes[0][0].legend(fontsize=8)
+    fig.tight_layout()
+    os.makedirs(os.path.join(directory, "figures"), exist_ok=True)
+    fig.savefig(os.path.join(directory, "figures", "table31_peaks.png"), dpi=150)
+    plt.close(fig)
+    return "![table31_peaks.png](figures/table31_peaks.png)"
+
+
 def main(directory):
     results = {}
     for name in sorted(os.listdir(directory)):
@@ -190,6 +218,11 @@ def main(directory):
         else:
             text = missing(name) if r is None else f"its case has not finished in {name}."
         lines += [f"Surface {label}: " + text, ""]
+
+    panels = [(name, key) for name, key in (("group-1", ".rt_d50"), ("group-2", ".sr_d50"), ("group-3", ".sw_d50"))
+              if name in results and results[name].finished]
+    if panels:
+        lines += [draw_table31(directory, results, panels), ""]
 
     # 3. Band thickness against roughness.
     lines += ["## 3. The band thickens with roughness, to 8 to 10 D50 where the material strength is mobilised", "",
