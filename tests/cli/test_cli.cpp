@@ -839,15 +839,17 @@ TEST_CASE("An interface shear run killed with SIGKILL mid-shear resumes to the s
           "[cli][run][slow]") {
   const TempDir dir;
   const fs::path file = dir.write("shear.toml", tiny_shear());
-  const std::string often = "interface_shear.checkpoint_minutes=0.001";  // a checkpoint every 0.06 s
+  // A checkpoint every 0.06 s, and a shear slow enough (about 4 s of wall time) to be killed in.
+  const std::string often = "interface_shear.checkpoint_minutes=0.001", slow = "interface_shear.shear_velocity=0.001";
   const fs::path whole = dir.path() / "whole";
-  REQUIRE(run_main({"run", file.string(), "--out", whole.string(), "--no-progress", "--no-figures", "--set", often}).status == 0);
+  REQUIRE(run_main({"run", file.string(), "--out", whole.string(), "--no-progress", "--no-figures", "--set", often, "--set", slow})
+              .status == 0);
 
   // The same run as a process of its own, killed (no chance to clean up) while it is shearing,
   // after it has rewritten its checkpoint a few times since preparation ended.
   const fs::path killed = dir.path() / "killed";
   std::vector<std::string> argv{INTERPHASE_PROGRAM_PATH, "run", file.string(), "--out", killed.string(), "--no-progress",
-                                "--no-figures", "--set", often, "--status-file", (killed / "status.json").string()};
+                                "--no-figures", "--set", often, "--set", slow, "--status-file", (killed / "status.json").string()};
   std::vector<char*> args;
   for (auto& a : argv) args.push_back(a.data());
   args.push_back(nullptr);
@@ -861,13 +863,15 @@ TEST_CASE("An interface shear run killed with SIGKILL mid-shear resumes to the s
     shearing = text.find("\"shearing\"") != std::string::npos;
   }
   REQUIRE(shearing);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // several checkpoints into the shear (one every 0.06 s)
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // a quarter into the shear, many checkpoints on
   ::kill(pid, SIGKILL);
   int wait_status = 0;
   REQUIRE(::waitpid(pid, &wait_status, 0) == pid);
   REQUIRE(WIFSIGNALED(wait_status));
   REQUIRE(fs::exists(killed / "checkpoint.bin"));
   CHECK_FALSE(fs::exists(killed / "summary.json"));
+  // Killed part way: the rows written at its last checkpoint are fewer than the whole run's.
+  CHECK(slurp(killed / "series.csv").size() < slurp(whole / "series.csv").size());
 
   // A truncated copy is refused, naming the file; the checkpoint itself is untouched.
   const fs::path cut = dir.path() / "cut";
