@@ -87,10 +87,11 @@ class InterfaceShearTest {
   ///     wall stress exceeds the target and pauses at twice it;
   ///  3. consolidation under the servo until stress and unbalanced force settle;
   ///  4. the shearing friction switched on and consolidation again.
-  /// The grains end at their requested sizes. A 2D packing of disks cannot reach the paper's
-  /// porosity of 0.12 without large overlaps; the grain count is chosen for the porosity the
-  /// procedure reaches (expected_porosity) so the sample fills the box height, and the porosity
-  /// reached is reported.
+  /// The grains end at their requested sizes. Rigid disks stop near a porosity of 0.17; the
+  /// paper's 0.12 takes overlaps of a few per cent of the radius, which PFC2D's unit-thickness
+  /// disks (the default thickness and mass) have. The grain count is chosen for the porosity
+  /// the procedure reaches (expected_porosity) so the sample fills the box height, and the
+  /// porosity reached is reported.
   template <class Progress>
   void prepare(Progress&& progress) {
     set_friction(spec_.friction_preparation, spec_.friction_preparation, spec_.friction_preparation, spec_.friction_preparation);
