@@ -205,6 +205,12 @@ def main(directory):
         sat = sum(top) / len(top) if top else None
         verdict = ("agrees" if sat is not None and abs(sat - PAPER["saturation"]) <= 0.05 else
                    f"disagrees by {fmt(sat - PAPER['saturation'])}" if sat is not None else "n/a")
+        rising = [f"{number(r[k]):g}" for r in g1.finished[-3:]
+                  if number(r["residual_stress_ratio"]) and number(r["first_peak_stress_ratio"])
+                  and number(r["residual_stress_ratio"]) > number(r["first_peak_stress_ratio"])]
+        if verdict.startswith("disagrees") and rising:
+            verdict += (f" (on R_t/D50 = {', '.join(rising)} the ratio ends above its first peak: it hardens instead of "
+                        "softening, which the paper does not report)")
         lines += ["", f"Engine: saturation (mean of the three roughest) {fmt(sat)} against the paper's {PAPER['saturation']}: "
                   f"{verdict}.", "",
                   figure(g1, "sweep_peak.png"), ""]
