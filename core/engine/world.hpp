@@ -313,10 +313,10 @@ class World {
 
   /// The largest overlap as a fraction of the smaller radius of its contact.
   [[nodiscard]] double max_overlap_ratio() const {
-    double worst = 0.0;
-    for_each_contact([&](const TouchingContact& c) { worst = std::max(worst, c.overlap / c.r_min); });
-    return worst;
+    const auto d = deepest_contact();
+    return d ? d->overlap / d->r_min : 0.0;
   }
+
 
   /// The critical step of the current contacts (all modes), s: what the stiffness monitor
   /// compares the time step with. Infinity when nothing touches.
@@ -458,14 +458,8 @@ class World {
         throw InstabilityError(s.str());
       }
     }
-    double worst = 0.0;
-    std::optional<TouchingContact> deepest;
-    for_each_contact([&](const TouchingContact& c) {
-      if (c.overlap / c.r_min > worst) {
-        worst = c.overlap / c.r_min;
-        deepest = c;
-      }
-    });
+    const auto deepest = deepest_contact();
+    const double worst = deepest ? deepest->overlap / deepest->r_min : 0.0;
     if (worst > max_overlap_fraction) {
       const auto* r = store_.template data<field::Radius>();
       std::ostringstream s;
@@ -490,6 +484,15 @@ class World {
     std::int32_t wall;           ///< the wall's index, or -1 for a pair of particles
     std::size_t i, j;            ///< the particles' indices (j = i for a wall contact)
   };
+
+  /// The touching contact with the largest overlap over its smaller radius, if any touches.
+  [[nodiscard]] std::optional<TouchingContact> deepest_contact() const {
+    std::optional<TouchingContact> deepest;
+    for_each_contact([&](const TouchingContact& c) {
+      if (!deepest || c.overlap / c.r_min > deepest->overlap / deepest->r_min) deepest = c;
+    });
+    return deepest;
+  }
 
   /// Calls f(TouchingContact) for every touching pair and wall contact of the current state.
   template <class F>

@@ -152,18 +152,17 @@ std::string tail_of(const fs::path& log, std::size_t lines) {
   return out;
 }
 
-/// "rt_d50=1 (2.10 of 6.30 mm)" for the progress line.
-std::string running_note(const Sweep& sweep, const fs::path& out, const Running& r) {
+/// "rt_d50=1 (2.10 of 6.30 mm)" for the progress line, and the fraction of the case done by
+/// shear displacement (preparation counts as none), from the status its run last wrote.
+struct CaseProgress {
+  std::string note;
+  double fraction = 0.0;
+};
+CaseProgress progress_of(const Sweep& sweep, const fs::path& out, const Running& r) {
   const SweepCase& k = sweep.cases[r.index];
   const auto s = read_run_status(case_dir(out, k) / "status.json");
-  if (!s || s->stage == "preparing") return k.name + " (preparing)";
-  return k.name + " (" + mm_label(s->shear_mm) + " of " + mm_label(s->of_mm) + " mm)";
-}
-
-/// The fraction of a running case done, by shear displacement (preparation counts as none).
-double running_fraction(const Sweep& sweep, const fs::path& out, const Running& r) {
-  const auto s = read_run_status(case_dir(out, sweep.cases[r.index]) / "status.json");
-  return s && s->of_mm > 0.0 && s->stage != "preparing" ? std::min(1.0, s->shear_mm / s->of_mm) : 0.0;
+  if (!s || s->stage == "preparing" || !(s->of_mm > 0.0)) return {k.name + " (preparing)", 0.0};
+  return {k.name + " (" + mm_label(s->shear_mm) + " of " + mm_label(s->of_mm) + " mm)", std::min(1.0, s->shear_mm / s->of_mm)};
 }
 
 // ---- summary.csv ---------------------------------------------------------------------------
@@ -422,7 +421,7 @@ int run_sweep(const SweepArgs& args, std::ostream& out) {
       forwarded = true;
       next = queue.size();
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
     for (auto it = running.begin(); it != running.end();) {
       int status = 0;
       if (::waitpid(it->pid, &status, WNOHANG) != it->pid) {
@@ -447,14 +446,14 @@ int run_sweep(const SweepArgs& args, std::ostream& out) {
       it = running.erase(it);
     }
     double fraction = static_cast<double>(done);
-    for (const auto& r : running) fraction += running_fraction(sweep, dir, r);
+    std::string notes;
+    for (const auto& r : running) {
+      const CaseProgress p = progress_of(sweep, dir, r);
+      fraction += p.fraction;
+      notes += " " + p.note;
+    }
     progress.report(total > 0.0 ? fraction / total : 1.0, [&] {
-      std::string note = std::to_string(done) + " of " + std::to_string(queue.size()) + " cases done";
-      if (!running.empty()) {
-        note += ", running:";
-        for (const auto& r : running) note += " " + running_note(sweep, dir, r);
-      }
-      return note;
+      return std::to_string(done) + " of " + std::to_string(queue.size()) + " cases done" + (notes.empty() ? "" : ", running:" + notes);
     });
   }
   progress.finish();
