@@ -12,14 +12,16 @@ using namespace interphase;
 
 namespace {
 
-template <class Model, bool vectorised>
+/// The pair kernel alone, in arithmetic Real (double, or float as MixedPrecision runs it).
+template <class Model, bool vectorised, class Real = double>
 void contact_kernel(benchmark::State& state) {
   auto w = bench::dense_packing<Model>(static_cast<std::size_t>(state.range(0)));
   const auto& nl = w.neighbours();
   const std::size_t m = nl.size();
-  std::vector<double> st(m, 0.0), sr(m, 0.0), out(4 * m);
+  std::vector<double> st(m, 0.0), sr(m, 0.0);
+  std::vector<Real> out(4 * m);
   const PairKernelPairs pairs{nl.i(), nl.j(), st.data(), sr.data()};
-  const PairKernelOutput o{out.data(), out.data() + m, out.data() + 2 * m, out.data() + 3 * m};
+  const PairKernelResults<Real> o{out.data(), out.data() + m, out.data() + 2 * m, out.data() + 3 * m};
   const PairKernelParticles p = w.kernel_particles();
   for (auto _ : state) {
     if constexpr (vectorised)
@@ -43,11 +45,11 @@ void cell_list_build(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * state.range(0));
 }
 
-template <class Model>
+template <class Model, class Precision = DoublePrecision>
 void full_step(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(1));
   omp_set_num_threads(threads);
-  auto w = bench::dense_packing<Model>(static_cast<std::size_t>(state.range(0)));
+  auto w = bench::dense_packing<Model, Precision>(static_cast<std::size_t>(state.range(0)));
   for (auto _ : state) w.step();
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * state.range(0));
   state.counters["threads"] = threads;
@@ -60,10 +62,14 @@ void full_step(benchmark::State& state) {
 
 BENCHMARK_TEMPLATE(contact_kernel, FullModel, true)->Arg(64000)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(contact_kernel, FullModel, false)->Arg(64000)->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(contact_kernel, FullModel, true, float)->Arg(64000)->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(contact_kernel, FullModel, false, float)->Arg(64000)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(contact_kernel, NoRollingModel, true)->Arg(64000)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(contact_kernel, FrictionlessModel, true)->Arg(64000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(cell_list_build)->Arg(8000)->Arg(64000)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(full_step, FullModel)->Args({8000, 1})->Args({8000, 2})->Args({64000, 1})->Args({64000, 2})
+    ->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK_TEMPLATE(full_step, FullModel, MixedPrecision)->Args({8000, 1})->Args({64000, 1})
     ->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK_TEMPLATE(full_step, NoRollingModel)->Args({8000, 1})->Args({64000, 1})->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK_TEMPLATE(full_step, FrictionlessModel)->Args({8000, 1})->Args({64000, 1})->Unit(benchmark::kMicrosecond)->UseRealTime();

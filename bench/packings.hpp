@@ -14,14 +14,14 @@ inline ElasticMaterial quartz() { return {2650.0, 29.0e9, 0.3}; }
 /// -0.08 % to +0.12 %, so most lattice neighbours overlap, by at most 0.24 % of a radius: about
 /// 2 contacts per particle in a half list, and forces small enough that the packing stays put
 /// while it is timed), with small random velocities and spins.
-template <class Model>
-World<Model> dense_packing(std::size_t n, unsigned seed = 1) {
+template <class Model, class Precision = DoublePrecision>
+World<Model, Precision> dense_packing(std::size_t n, unsigned seed = 1) {
   const ElasticMaterial m = quartz();
   PairTable table(1);
   table.set(0, 0, make_pair_params(m, m, 0.5, 0.1));
   Model model;
   if constexpr (Model::has_damping) model.damping = {0.5, 0.5};
-  World<Model> w(model, {m}, table);
+  World<Model, Precision> w(model, {m}, table);
   const auto nx = static_cast<std::size_t>(std::sqrt(static_cast<double>(n)));
   const std::size_t ny = (n + nx - 1) / nx;
   const double s = 1.0e-3;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 #include "contact_model.hpp"
 #include "pair_params.hpp"
@@ -34,67 +35,80 @@ struct PairKernelPairs {
   double* spring_r;
 };
 
-/// Per-pair results: the force on j (i receives its opposite) and the torques on i and j.
-struct PairKernelOutput {
-  double* fx;
-  double* fy;
-  double* torque_i;
-  double* torque_j;
+/// Per-pair results: the force on j (i receives its opposite) and the torques on i and j, in
+/// the kernel's arithmetic type T (see precision.hpp).
+template <class T>
+struct PairKernelResults {
+  T* fx;
+  T* fy;
+  T* torque_i;
+  T* torque_j;
 };
+using PairKernelOutput = PairKernelResults<double>;
 
 namespace detail {
 
-/// One pair. Positions are subtracted in double; the rest follows from them. Always inlined,
+/// One pair in arithmetic type T. Positions are subtracted in double, and so is the overlap's
+/// cancellation when T is narrower (MixedPrecision); the rest follows in T. Always inlined,
 /// so the loop around it can be vectorised.
-template <class Model>
+template <class Model, class T>
 INTERPHASE_ALWAYS_INLINE inline void pair_contact(const Model& model, const PairTable::View& table,
-                                                  PairKernelParticles p, PairKernelPairs pairs, PairKernelOutput out,
-                                                  std::size_t k, double dt) {
+                                                  PairKernelParticles p, PairKernelPairs pairs,
+                                                  PairKernelResults<T> out, std::size_t k, T dt) {
   const std::int32_t i = pairs.i[k];
   const std::int32_t j = pairs.j[k];
-  const double dx = p.x[j] - p.x[i];
-  const double dy = p.y[j] - p.y[i];
-  const double ri = p.radius[i], rj = p.radius[j];
-  const double dist = std::sqrt(dx * dx + dy * dy);
-  const double raw_overlap = ri + rj - dist;
-  const bool touching = raw_overlap > 0.0;
-  const double overlap = touching ? raw_overlap : 0.0;
+  const double dx_d = p.x[j] - p.x[i];
+  const double dy_d = p.y[j] - p.y[i];
+  const double d2 = dx_d * dx_d + dy_d * dy_d;
+  const T ri = T(p.radius[i]), rj = T(p.radius[j]);
+  const T dx = T(dx_d), dy = T(dy_d);
+  T dist, raw_overlap;
+  if constexpr (std::is_same_v<T, double>) {
+    dist = std::sqrt(d2);
+    raw_overlap = ri + rj - dist;
+  } else {
+    const double reach = p.radius[i] + p.radius[j];
+    dist = std::sqrt(T(d2));
+    raw_overlap = T(reach * reach - d2) / (T(reach) + dist);
+  }
+  const bool touching = raw_overlap > T(0);
+  const T overlap = touching ? raw_overlap : T(0);
   // Coincident centres: any unit normal will do; this one avoids a division by zero.
-  const double inv_dist = dist > 0.0 ? 1.0 / dist : 0.0;
-  const double nx = dist > 0.0 ? dx * inv_dist : 1.0;
-  const double ny = dy * inv_dist;
+  const T inv_dist = dist > T(0) ? T(1) / dist : T(0);
+  const T nx = dist > T(0) ? dx * inv_dist : T(1);
+  const T ny = dy * inv_dist;
 
-  ContactKinematics<double> c;
+  ContactKinematics<T> c;
   c.overlap = overlap;
   c.r_eff = ri * rj / (ri + rj);
   c.sqrt_rd = std::sqrt(c.r_eff * overlap);
-  c.m_eff = 1.0 / (p.inv_mass[i] + p.inv_mass[j]);
-  const double dvx = p.vx[j] - p.vx[i];
-  const double dvy = p.vy[j] - p.vy[i];
+  c.m_eff = T(1.0 / (p.inv_mass[i] + p.inv_mass[j]));
+  const T dvx = T(p.vx[j] - p.vx[i]);
+  const T dvy = T(p.vy[j] - p.vy[i]);
   c.v_n = dvx * nx + dvy * ny;
   // Lever arms to the contact point at mid-overlap.
-  const double ai = ri - 0.5 * overlap, aj = rj - 0.5 * overlap;
+  const T ai = ri - T(0.5) * overlap, aj = rj - T(0.5) * overlap;
   c.v_t = -dvx * ny + dvy * nx;
-  c.omega_rel = 0.0;
-  c.i_roll = 0.0;
+  c.omega_rel = T(0);
+  c.i_roll = T(0);
   if constexpr (Model::needs_rotation) {
-    const double wi = p.omega[i], wj = p.omega[j];
+    const T wi = T(p.omega[i]), wj = T(p.omega[j]);
     c.v_t -= wi * ai + wj * aj;
     c.omega_rel = wi - wj;
     if constexpr (Model::has_rolling) {
       // I_r = 1 / (1/(I_i + m_i a_i^2) + 1/(I_j + m_j a_j^2))  (Ai et al. 2011, Eq. 15)
-      const double mi = 1.0 / p.inv_mass[i], mj = 1.0 / p.inv_mass[j];
-      const double ii = 1.0 / p.inv_inertia[i] + mi * ai * ai;
-      const double ij = 1.0 / p.inv_inertia[j] + mj * aj * aj;
+      const T mi = T(1.0 / p.inv_mass[i]), mj = T(1.0 / p.inv_mass[j]);
+      const T ii = T(1.0 / p.inv_inertia[i]) + mi * ai * ai;
+      const T ij = T(1.0 / p.inv_inertia[j]) + mj * aj * aj;
       c.i_roll = ii * ij / (ii + ij);
     }
   }
   const PairParams params =
       table(static_cast<std::size_t>(p.material[i]) * table.materials + static_cast<std::size_t>(p.material[j]));
-  double st = 0.0, sr = 0.0;
-  if constexpr (Model::has_friction) st = pairs.spring_t[k];
-  if constexpr (Model::has_rolling) sr = pairs.spring_r[k];
-  const ContactForce<double> f = model.evaluate(params, c, touching, dt, st, sr);
+  T st = T(0), sr = T(0);
+  if constexpr (Model::has_friction) st = T(pairs.spring_t[k]);
+  if constexpr (Model::has_rolling) sr = T(pairs.spring_r[k]);
+  const ContactForce<T> f = model.evaluate(params, c, touching, dt, st, sr);
   if constexpr (Model::has_friction) pairs.spring_t[k] = st;
   if constexpr (Model::has_rolling) pairs.spring_r[k] = sr;
   // t = (-n_y, n_x)
@@ -108,29 +122,32 @@ INTERPHASE_ALWAYS_INLINE inline void pair_contact(const Model& model, const Pair
 
 }  // namespace detail
 
-/// Pairs [begin, end), vectorised: a SIMD body over batches of pairs plus a scalar tail.
-template <class Model>
+/// Pairs [begin, end), vectorised: a SIMD body over batches of pairs plus a scalar tail. The
+/// arithmetic is that of the results, T.
+template <class Model, class T>
 void compute_pair_forces(const Model& model, const PairTable& table, const PairKernelParticles& p,
-                         const PairKernelPairs& pairs, const PairKernelOutput& out, std::size_t begin,
+                         const PairKernelPairs& pairs, const PairKernelResults<T>& out, std::size_t begin,
                          std::size_t end, double dt) {
   // Local copies: the compiler then knows the outputs cannot alias the array pointers.
   const PairKernelParticles pc = p;
   const PairKernelPairs qc = pairs;
-  const PairKernelOutput oc = out;
+  const PairKernelResults<T> oc = out;
   const PairTable::View tab = table.view();
+  const T h = T(dt);
   INTERPHASE_SIMD_LOOP
-  for (std::size_t k = begin; k < end; ++k) detail::pair_contact(model, tab, pc, qc, oc, k, dt);
+  for (std::size_t k = begin; k < end; ++k) detail::pair_contact(model, tab, pc, qc, oc, k, h);
 }
 
 /// The same pairs one at a time, never vectorised: the reference the SIMD path is tested against.
-template <class Model>
+template <class Model, class T>
 INTERPHASE_NO_VECTORIZE void compute_pair_forces_scalar(const Model& model, const PairTable& table,
                                                         const PairKernelParticles& p, const PairKernelPairs& pairs,
-                                                        const PairKernelOutput& out, std::size_t begin,
+                                                        const PairKernelResults<T>& out, std::size_t begin,
                                                         std::size_t end, double dt) {
   const PairTable::View tab = table.view();
+  const T h = T(dt);
   INTERPHASE_SCALAR_LOOP
-  for (std::size_t k = begin; k < end; ++k) detail::pair_contact(model, tab, p, pairs, out, k, dt);
+  for (std::size_t k = begin; k < end; ++k) detail::pair_contact(model, tab, p, pairs, out, k, h);
 }
 
 }  // namespace interphase

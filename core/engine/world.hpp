@@ -26,6 +26,7 @@
 #include "mass_model.hpp"
 #include "neighbour_list.hpp"
 #include "particle_store.hpp"
+#include "precision.hpp"
 #include "state_archive.hpp"
 #include "time_step.hpp"
 #include "wall.hpp"
@@ -68,10 +69,14 @@ struct WorldStatistics {
   std::int64_t reorders = 0;
 };
 
-template <class Model>
+/// `Precision` (precision.hpp) chooses the pair kernel's arithmetic and how finely the state
+/// is kept; the default keeps everything in double.
+template <class Model, PrecisionPolicy Precision = DoublePrecision>
 class World {
  public:
   using model_type = Model;
+  using precision_type = Precision;
+  using kernel_real = typename Precision::kernel_real;
   using Store = ParticleStore<particle_fields_for<Model>>;
 
   World(Model model, std::vector<ElasticMaterial> materials, PairTable table, MassModel mass = MassModel::sphere)
@@ -95,19 +100,19 @@ class World {
     const std::size_t k = store_.size();
     store_.resize(k + 1);
     const MassProperties mp = mass_properties(mass_model_, radius, materials_[static_cast<std::size_t>(material)].density);
-    set<field::X>(k, x);
-    set<field::Y>(k, y);
-    set<field::XRef>(k, x);
-    set<field::YRef>(k, y);
-    set<field::VX>(k, vx);
-    set<field::VY>(k, vy);
+    set<field::X>(k, keep<Precision>(x));
+    set<field::Y>(k, keep<Precision>(y));
+    set<field::XRef>(k, keep<Precision>(x));
+    set<field::YRef>(k, keep<Precision>(y));
+    set<field::VX>(k, keep<Precision>(vx));
+    set<field::VY>(k, keep<Precision>(vy));
     set<field::Radius>(k, radius);
     set<field::InvMass>(k, 1.0 / mp.mass);
     set<field::Material>(k, material);
     set<field::Tag>(k, static_cast<std::int32_t>(k));
     set<field::Id>(k, id);
     if constexpr (Model::needs_rotation) {
-      set<field::Omega>(k, omega);
+      set<field::Omega>(k, keep<Precision>(omega));
       set<field::InvInertia>(k, 1.0 / mp.inertia);
     }
     index_of_tag_.push_back(static_cast<std::int32_t>(k));
@@ -223,6 +228,7 @@ class World {
   template <class Archive>
   void serialize(Archive& a) {
     a.expect("model", Model::describe());
+    a.expect("precision", std::string(Precision::name));
     a.expect("materials", std::to_string(materials_.size()));
     a(materials_);
     store_.serialize(a);
@@ -630,15 +636,15 @@ class World {
     const double* im = store_.template data<field::InvMass>();
 #pragma omp parallel for simd schedule(static) if (n >= parallel_threshold)
     for (std::size_t k = 0; k < n; ++k) {
-      vx[k] += h * fx[k] * im[k];
-      vy[k] += h * fy[k] * im[k];
+      vx[k] = keep<Precision>(vx[k] + h * fx[k] * im[k]);
+      vy[k] = keep<Precision>(vy[k] + h * fy[k] * im[k]);
     }
     if constexpr (Model::needs_rotation) {
       double* w = store_.template data<field::Omega>();
       const double* t = store_.template data<field::Torque>();
       const double* ii = store_.template data<field::InvInertia>();
 #pragma omp parallel for simd schedule(static) if (n >= parallel_threshold)
-      for (std::size_t k = 0; k < n; ++k) w[k] += h * t[k] * ii[k];
+      for (std::size_t k = 0; k < n; ++k) w[k] = keep<Precision>(w[k] + h * t[k] * ii[k]);
     }
   }
 
@@ -655,8 +661,8 @@ class World {
     double worst = 0.0;
 #pragma omp parallel for simd schedule(static) reduction(max : worst) if (n >= parallel_threshold)
     for (std::size_t k = 0; k < n; ++k) {
-      x[k] += h * vx[k];
-      y[k] += h * vy[k];
+      x[k] = keep<Precision>(x[k] + h * vx[k]);
+      y[k] = keep<Precision>(y[k] + h * vy[k]);
       const double dx = x[k] - xr[k], dy = y[k] - yr[k];
       worst = std::max(worst, dx * dx + dy * dy);
     }
@@ -664,7 +670,7 @@ class World {
       double* rot = store_.template data<field::Rotation>();
       const double* w = store_.template data<field::Omega>();
 #pragma omp parallel for simd schedule(static) if (n >= parallel_threshold)
-      for (std::size_t k = 0; k < n; ++k) rot[k] += h * w[k];
+      for (std::size_t k = 0; k < n; ++k) rot[k] = keep<Precision>(rot[k] + h * w[k]);
     }
     return std::sqrt(worst);
   }
@@ -772,7 +778,7 @@ class World {
     PairKernelPairs pairs{neighbours_.i(), neighbours_.j(), nullptr, nullptr};
     if constexpr (Model::has_friction) pairs.spring_t = neighbours_.spring_t();
     if constexpr (Model::has_rolling) pairs.spring_r = neighbours_.spring_r();
-    PairKernelOutput out{pair_fx_.data(), pair_fy_.data(), nullptr, nullptr};
+    PairKernelResults<kernel_real> out{pair_fx_.data(), pair_fy_.data(), nullptr, nullptr};
     if constexpr (Model::needs_rotation) {
       out.torque_i = pair_ti_.data();
       out.torque_j = pair_tj_.data();
@@ -803,9 +809,9 @@ class World {
         sy += pair_fy_[static_cast<std::size_t>(k)];
         if constexpr (Model::needs_rotation) st += pair_tj_[static_cast<std::size_t>(k)];
       }
-      fx[a] = sx + gx / im[a];
-      fy[a] = sy + gy / im[a];
-      if constexpr (Model::needs_rotation) store_.template data<field::Torque>()[a] = st;
+      fx[a] = keep<Precision>(sx + gx / im[a]);
+      fy[a] = keep<Precision>(sy + gy / im[a]);
+      if constexpr (Model::needs_rotation) store_.template data<field::Torque>()[a] = keep<Precision>(st);
     }
     compute_wall_forces();
   }
@@ -905,9 +911,12 @@ class World {
         // Force on the wall (j); the particle receives the opposite.
         const double wfx = f.f_n * g.nx - f.f_t * g.ny;
         const double wfy = f.f_n * g.ny + f.f_t * g.nx;
-        fx[k] -= wfx;
-        fy[k] -= wfy;
-        if constexpr (Model::needs_rotation) store_.template data<field::Torque>()[k] += -lever * f.f_t + f.m_roll;
+        fx[k] = keep<Precision>(fx[k] - wfx);
+        fy[k] = keep<Precision>(fy[k] - wfy);
+        if constexpr (Model::needs_rotation) {
+          double& torque = store_.template data<field::Torque>()[k];
+          torque = keep<Precision>(torque - lever * f.f_t + f.m_roll);
+        }
         w.fx += wfx;
         w.fy += wfy;
         w.segment_fx[seg] += wfx;
@@ -928,7 +937,7 @@ class World {
   std::vector<std::array<double, 2>> wall_ref_;
   CellList cells_;
   NeighbourList neighbours_;
-  AlignedVector<double> pair_fx_, pair_fy_, pair_ti_, pair_tj_;
+  AlignedVector<kernel_real> pair_fx_, pair_fy_, pair_ti_, pair_tj_;  ///< per-pair results
   std::vector<std::int32_t> wall_candidate_offsets_;
   std::vector<std::array<std::int32_t, 2>> wall_candidates_;
   std::vector<WallContact> wall_contacts_, previous_wall_contacts_;

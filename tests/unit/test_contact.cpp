@@ -32,22 +32,24 @@ Impact hertz_impact(double v, double m_eff, double e_star, double r_eff) {
 }
 
 /// Two equal spheres approaching head-on at relative speed v (or one sphere onto a flat wall),
-/// integrated with dt = t_c / 2000.
-template <class Model>
-Impact simulate_impact(const ElasticMaterial& m, double radius, double v, bool against_wall, double zeta = 0.0) {
-  auto w = make_world<Model>(m, 0.5, 0.1, zeta, zeta);
+/// integrated with dt = t_c / steps_per_contact, centred on (origin, origin).
+template <class Model, class Precision = DoublePrecision>
+Impact simulate_impact(const ElasticMaterial& m, double radius, double v, bool against_wall, double zeta = 0.0,
+                       double origin = 0.0, double steps_per_contact = 2000.0) {
+  auto w = make_world<Model, Precision>(m, 0.5, 0.1, zeta, zeta);
   const MassProperties mp = mass_properties(MassModel::sphere, radius, m.density);
   const double e_star = make_pair_params(m, m, 0, 0).e_star;
   const Impact expected = against_wall ? hertz_impact(v, mp.mass, e_star, radius)
                                        : hertz_impact(v, 0.5 * mp.mass, e_star, 0.5 * radius);
-  const double dt = expected.duration / 2000.0;
+  const double dt = expected.duration / steps_per_contact;
   const double gap = 20.0 * v * dt;
+  const double o = origin;
   if (against_wall) {
-    w.add_particle(1, 0.0, radius + gap, radius, 0, 0.0, -v);
-    w.add_wall(Wall::polyline("floor", {-2 * radius, 2 * radius}, {0.0, 0.0}, 0));
+    w.add_particle(1, o, o + radius + gap, radius, 0, 0.0, -v);
+    w.add_wall(Wall::polyline("floor", {o - 2 * radius, o + 2 * radius}, {o, o}, 0));
   } else {
-    w.add_particle(1, -radius - 0.5 * gap, 0.0, radius, 0, 0.5 * v, 0.0);
-    w.add_particle(2, radius + 0.5 * gap, 0.0, radius, 0, -0.5 * v, 0.0);
+    w.add_particle(1, o - radius - 0.5 * gap, o, radius, 0, 0.5 * v, 0.0);
+    w.add_particle(2, o + radius + 0.5 * gap, o, radius, 0, -0.5 * v, 0.0);
   }
   w.set_time_step(dt);
   w.set_skin(0.5 * radius);
@@ -58,7 +60,7 @@ Impact simulate_impact(const ElasticMaterial& m, double radius, double v, bool a
     w.step();
     const auto x = w.particles().template get<field::X>();
     const auto y = w.particles().template get<field::Y>();
-    const double overlap = against_wall ? radius - y[0] : 2.0 * radius - std::abs(x[1] - x[0]);
+    const double overlap = against_wall ? radius - (y[0] - o) : 2.0 * radius - std::abs(x[1] - x[0]);
     if (overlap > 0.0 && !started) {
       started = true;
       t_start = w.time() - dt * overlap / (overlap + std::abs(overlap - v * dt));  // linear interpolation
@@ -221,4 +223,74 @@ TEST_CASE("A disk rolling on a flat wall stops with rolling resistance and keeps
   INFO("speed after 0.05 s: with rolling resistance " << with << " m/s, without " << without << " m/s");
   CHECK(std::abs(with) < 1e-4 * v0);
   CHECK(without > 0.9 * v0);
+}
+
+namespace {
+
+/// A sphere striking a flat frictional wall at 45 degrees, centred on (origin, origin): its
+/// velocities and spin after it leaves (rebound of the normal and tangential motion).
+struct Rebound {
+  double vx = 0.0, vy = 0.0, omega = 0.0;
+  int contact_steps = 0;
+};
+
+template <class Precision>
+Rebound oblique_rebound(double origin, double speed) {
+  const double radius = 0.5e-3;
+  auto w = make_world<FullModel, Precision>(quartz(), 0.3, 0.1, 0.3, 0.3);
+  const double v = speed / std::sqrt(2.0);
+  const double dt = 2e-8;
+  w.add_particle(1, origin, origin + radius + 5.0 * v * dt, radius, 0, v, -v);
+  w.add_wall(Wall::polyline("floor", {origin - 4 * radius, origin + 4 * radius}, {origin, origin}, 0));
+  w.set_time_step(dt);
+  w.set_skin(0.5 * radius);
+  Rebound r;
+  bool touched = false;
+  for (int s = 0; s < 200000; ++s) {
+    w.step();
+    const bool touching = !w.wall_contacts().empty();
+    r.contact_steps += touching;
+    touched = touched || touching;
+    if (touched && !touching) break;
+  }
+  r.vx = w.particles().template get<field::VX>()[0];
+  r.vy = w.particles().template get<field::VY>()[0];
+  r.omega = w.particles().template get<field::Omega>()[0];
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("On stiff grains at 0.1 m, the mixed policy agrees with double; an all-float state fails", "[contact][precision]") {
+  // Quartz spheres of 0.5 mm meeting at 0.1 m/s: the largest overlap is about 1.5e-7 m, where a
+  // float coordinate near 0.1 m resolves 7.5e-9 m. 100 steps per contact, as a real run takes.
+  // Mixed agrees with double within 1e-6 relative (1e-7 for all but the peak force); a float
+  // state loses the steps of 2e-9 m each sphere takes: two spheres never meet, and one on a
+  // wall rebounds with 0.70 instead of 0.42.
+  const double origin = 0.1, radius = 0.5e-3, speed = 0.1, zeta = 0.3, per_contact = 100.0;
+  for (const bool wall : {false, true}) {
+    const Impact d = simulate_impact<FrictionlessModel, DoublePrecision>(quartz(), radius, speed, wall, zeta, origin, per_contact);
+    const Impact m = simulate_impact<FrictionlessModel, MixedPrecision>(quartz(), radius, speed, wall, zeta, origin, per_contact);
+    const Impact f = simulate_impact<FrictionlessModel, FloatPrecision>(quartz(), radius, speed, wall, zeta, origin, per_contact);
+    INFO((wall ? "on a wall" : "two spheres") << ": restitution double " << d.restitution << ", mixed " << m.restitution
+                                              << ", float " << f.restitution << "; largest overlap double " << d.max_overlap
+                                              << " m, mixed " << m.max_overlap << " m, float " << f.max_overlap << " m");
+    CHECK(d.max_overlap > 1e-7);
+    CHECK_THAT(m.restitution, WithinRel(d.restitution, 1e-6));
+    CHECK_THAT(m.max_overlap, WithinRel(d.max_overlap, 1e-6));
+    CHECK_THAT(m.duration, WithinRel(d.duration, 1e-6));
+    CHECK_THAT(m.max_force, WithinRel(d.max_force, 1e-6));
+    // Float positions: the steps of 1e-8 m are rounded to whole units of 7.5e-9 m.
+    CHECK(std::abs(f.restitution - d.restitution) > 0.05);
+  }
+  SECTION("an oblique impact with friction and rolling resistance leaves with the same spin") {
+    const Rebound d = oblique_rebound<DoublePrecision>(origin, speed);
+    const Rebound m = oblique_rebound<MixedPrecision>(origin, speed);
+    INFO("double: vx " << d.vx << ", vy " << d.vy << ", omega " << d.omega << " in " << d.contact_steps
+                       << " steps; mixed: vx " << m.vx << ", vy " << m.vy << ", omega " << m.omega);
+    CHECK(d.omega != 0.0);
+    CHECK_THAT(m.vx, WithinRel(d.vx, 1e-6));
+    CHECK_THAT(m.vy, WithinRel(d.vy, 1e-6));
+    CHECK_THAT(m.omega, WithinRel(d.omega, 1e-6));
+  }
 }

@@ -13,14 +13,14 @@ inline ElasticMaterial quartz() { return {2650.0, 29.0e9, 0.3}; }
 inline ElasticMaterial rubbery() { return {1200.0, 5.0e6, 0.45}; }
 
 /// A world of one material (and friction mu, rolling friction mu_r, damping ratios).
-template <class Model>
-World<Model> make_world(ElasticMaterial m, double mu = 0.5, double mu_r = 0.1, double zeta_n = 0.0,
-                        double zeta_t = 0.0) {
+template <class Model, class Precision = DoublePrecision>
+World<Model, Precision> make_world(ElasticMaterial m, double mu = 0.5, double mu_r = 0.1, double zeta_n = 0.0,
+                                   double zeta_t = 0.0) {
   PairTable table(1);
   table.set(0, 0, make_pair_params(m, m, mu, mu_r));
   Model model;
   if constexpr (Model::has_damping) model.damping = {zeta_n, zeta_t};
-  return World<Model>(model, {m}, table);
+  return World<Model, Precision>(model, {m}, table);
 }
 
 /// Particles on a jittered square lattice of the given spacing (default: 0.98 of the largest
