@@ -8,6 +8,7 @@
 #include "core/analysis/shear_band.hpp"
 #include "core/engine/aligned_vector.hpp"
 #include "core/engine/cell_list.hpp"
+#include "core/engine/energy_audit.hpp"
 #include "core/engine/mass_model.hpp"
 #include "core/engine/neighbour_list.hpp"
 #include "core/engine/particle_store.hpp"

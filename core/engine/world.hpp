@@ -195,6 +195,7 @@ class World {
     }
     if (max_drift + wall_drift + growth_since_rebuild_ > 0.5 * skin_) rebuild(true);
     compute_forces();
+    for (const auto& wall : walls_) wall_work_ -= (wall.fx * wall.vx + wall.fy * wall.vy) * dt_;
     kick(0.5 * dt_);
     time_ += dt_;
     ++steps_;
@@ -255,6 +256,7 @@ class World {
     a(growth_since_rebuild_);
     a(reorder_every_);
     a(time_);
+    a(wall_work_);
     a(steps_);
     a(initialised_);
     a(stats_);
@@ -278,6 +280,9 @@ class World {
   [[nodiscard]] double skin() const noexcept { return skin_; }
   [[nodiscard]] std::array<double, 2> gravity() const noexcept { return gravity_; }
   [[nodiscard]] const WorldStatistics& statistics() const noexcept { return stats_; }
+  /// Work the moving walls have done on the particles since the start, J (the walls' contact
+  /// forces at the end of each step times their displacement in it).
+  [[nodiscard]] double wall_work() const noexcept { return wall_work_; }
   [[nodiscard]] MassModel mass_model() const noexcept { return mass_model_; }
   /// Current index of the particle with this tag.
   [[nodiscard]] std::int32_t index_of_tag(std::int32_t tag) const noexcept {
@@ -954,6 +959,7 @@ class World {
   double growth_since_rebuild_ = 0.0;
   int reorder_every_ = 20;
   double time_ = 0.0;
+  double wall_work_ = 0.0;
   std::int64_t steps_ = 0;
   bool initialised_ = false;
   WorldStatistics stats_;

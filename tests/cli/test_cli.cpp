@@ -1471,3 +1471,59 @@ every = 200
   const auto [lo, hi] = std::minmax_element(restitutions.begin(), restitutions.end());
   CHECK(*hi - *lo < 0.01 * expected);
 }
+
+TEST_CASE("A time step above the critical one stops the run within a few hundred steps with exit 3, the reason and the last good state",
+          "[cli][stability]") {
+  const TempDir dir;
+  // Sixty quartz grains stacked in touch on a floor, settling under their weight.
+  std::ostringstream particles;
+  particles << "id,x,y,radius,material\n";
+  for (int k = 0; k < 60; ++k)
+    particles << k + 1 << ',' << 0.0005 + 0.001 * (k % 10) << ',' << 0.0005 + 0.001 * (k / 10) << ",0.0005,sand\n";
+  dir.write("grains.csv", particles.str());
+  const std::string scene = head + "[particles_file]\npath = \"grains.csv\"\n\n" + R"([[walls]]
+points = [[-0.0001, 0.02], [-0.0001, 0.0], [0.0101, 0.0], [0.0101, 0.02]]
+material = "steel"
+
+[time]
+steps = 2000
+)";
+  const fs::path file = dir.write("scene.toml", scene);
+  const fs::path probe = dir.path() / "probe";
+  REQUIRE(run_main({"run", file.string(), "--out", probe.string(), "--no-progress", "--set", "time.steps=1"}).status == 0);
+  const double planned = nlohmann::json::parse(slurp(probe / "summary.json")).at("dt_critical_at_working_force_s").get<double>();
+  REQUIRE(planned > 0.0);
+  auto set_dt = [](double dt) {
+    std::ostringstream set;
+    set << std::setprecision(17) << "time.dt=" << dt;
+    return set.str();
+  };
+  // Below the step planned for the working force the run finishes; the critical step of the
+  // contacts it actually has (lighter than planned) is the limit the unstable runs exceed.
+  const fs::path stable = dir.path() / "stable";
+  const auto ok = run_main({"run", file.string(), "--out", stable.string(), "--no-progress", "--set", set_dt(0.5 * planned)});
+  INFO(ok.err);
+  REQUIRE(ok.status == 0);
+  CHECK(column_extremes(slurp(stable / "series.csv"), "max_overlap_ratio").first < 0.05);
+  const double critical =
+      nlohmann::json::parse(slurp(stable / "summary.json")).at("dt_critical_smallest_observed_s").get<double>();
+  REQUIRE(critical > planned);
+
+  const double factor = GENERATE(1.5, 3.0, 10.0);
+  const fs::path out = dir.path() / "unstable";
+  const auto r = run_main({"run", file.string(), "--out", out.string(), "--no-progress", "--set", set_dt(factor * critical)});
+  INFO("dt = " << factor << " x the critical step; " << r.err);
+  REQUIRE(r.status == 3);
+  CHECK_THAT(r.err, Contains("particle") && Contains("critical step") && Contains("time.dt") && Contains("last-good.csv"));
+  // "step N: ..." names the step of the check that failed; the one before passed.
+  const auto at = r.err.find("error: step ");
+  REQUIRE(at != std::string::npos);
+  const long failed_at = std::stol(r.err.substr(at + 12));
+  WARN("dt = " << factor << " x critical: stopped at step " << failed_at);
+  CHECK(failed_at <= 200);
+  const auto good = interphase::io::read_snapshot(out / "snapshots" / "last-good.csv").snapshot;
+  REQUIRE(good.x.size() == 60);
+  for (std::size_t k = 0; k < good.x.size(); ++k) CHECK((std::isfinite(good.x[k]) && std::isfinite(good.vx[k])));
+  CHECK(fs::exists(out / "series.csv"));
+  CHECK_FALSE(fs::exists(out / "summary.json"));
+}

@@ -7,8 +7,9 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <limits>
 #include <iostream>
+#include <limits>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -47,7 +48,7 @@ constexpr const char* columns_header = "snapshot_mm,column,id,x0_mm,y0_mm,x_mm,y
 constexpr const char* checkpoint_name = "checkpoint.bin";
 /// Raise whenever what a checkpoint holds changes: an older checkpoint is then refused by name
 /// instead of being misread.
-constexpr const char* checkpoint_format = "interface shear checkpoint, layout 3";
+constexpr const char* checkpoint_format = "interface shear checkpoint, layout 4";
 constexpr int exit_interrupted = 130;
 
 void append_row(std::string& out, const ShearState& s) {
@@ -184,9 +185,16 @@ class ShearRun {
     if (!resumed_) {
       Progress progress(options_.progress, 1);
       status_.update({"preparing", 0.0, 1e3 * spec_.shear_displacement});
-      test.prepare([&](const char* stage, double fraction) {
-        progress.report(fraction, [&] { return std::string(stage) + ", step " + std::to_string(world.steps()); });
-      });
+      try {
+        test.prepare([&](const char* stage, double fraction) {
+          check_health();
+          progress.report(fraction, [&] { return std::string(stage) + ", step " + std::to_string(world.steps()); });
+        });
+      } catch (const InstabilityError& e) {
+        progress.finish();
+        status_.update({"unstable", 0.0, 1e3 * spec_.shear_displacement});
+        throw unstable(e);
+      }
       progress.finish();
       const scene::PreparationReport prep = test.preparation();
       if (prep.radius_fraction < 1.0)
@@ -239,12 +247,12 @@ class ShearRun {
             }
             return stopped;
           });
-    } catch (const InstabilityError&) {
+    } catch (const InstabilityError& e) {
       // Keep the rows up to the failure beside the last checkpoint, for the post-mortem.
       progress.finish();
       write_series();
       status_.update({"unstable", 1e3 * test.shear_displacement(), 1e3 * spec_.shear_displacement});
-      throw;
+      throw unstable(e);
     }
     progress.finish();
     write_series();
@@ -276,7 +284,7 @@ class ShearRun {
   /// contacts' critical step has shrunk so far that dt exceeds `safety` of it by half again.
   void monitor_stiffness() {
     const auto& world = test_->world();
-    world.check_health(spec_.max_overlap_fraction);
+    check_health();
     const double now = world.current_mode_steps().critical();
     record_.smallest_critical = std::min(record_.smallest_critical, now);
     if (!record_.stiffness_warned && std::isfinite(now) && world.time_step() > 1.5 * spec_.safety * now) {
@@ -285,6 +293,27 @@ class ShearRun {
                 << world.time_step() << " s is " << world.time_step() / now << " of the current critical step " << now
                 << " s (planned: " << spec_.safety << "); lower interface_shear.safety\n";
     }
+  }
+
+  /// The health check; a state that passes is kept as the last good one.
+  void check_health() {
+    const auto& world = test_->world();
+    world.check_health(spec_.max_overlap_fraction);
+    last_good_ = io::snapshot_of(world);
+    last_good_step_ = world.steps();
+  }
+
+  /// `e` with what to look at: the last good state (written now) and the step's margin.
+  InstabilityError unstable(const InstabilityError& e) const {
+    const fs::path kept = out_ / "snapshots" / "last-good.csv";
+    std::ostringstream m;
+    m << e.what() << ". The time step is " << test_->world().time_step() << " s (interface_shear.safety = " << spec_.safety
+      << " of the critical step planned at the working force).";
+    if (last_good_) {
+      io::write_snapshot_csv(kept, *last_good_);
+      m << " The last state that passed the check (step " << last_good_step_ << ") is in " << kept.string() << ".";
+    }
+    return InstabilityError(m.str());
   }
 
   /// `interphase bands` on the finished run: strain grids of both methods at every snapshot,
@@ -412,6 +441,8 @@ class ShearRun {
   std::optional<InterfaceShearTest<Model>> test_;
   ShearRecord record_;
   bool resumed_ = false;
+  std::optional<io::Snapshot> last_good_;  ///< the state at the last health check it passed
+  std::int64_t last_good_step_ = 0;
   clock::time_point session_start_ = clock::now();
   RunStatusFile status_{options_.status_file};
 };

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 
+#include "interphase/core/engine/energy_audit.hpp"
 #include "interphase/core/error.hpp"
 #include "interphase/core/io/atomic_file.hpp"
 #include "interphase/core/io/snapshot.hpp"
@@ -144,12 +145,24 @@ int run_with(const scene::SceneSpec& spec, const RunOptions& options) {
   };
   write_rows();
 
-  // The stiffness monitor: the current contacts' critical step, checked as the load changes.
-  constexpr std::int64_t monitor_every = 500;
+  // The health check (a NaN, an overlap beyond half the smaller radius, or more kinetic energy
+  // than the run was given: energy_audit.hpp) every 100 steps:
+  // above the critical step an oscillation grows by 1.1 to 2.5 times a step, so a run that
+  // goes wrong stops within a few hundred steps, with the last state that passed kept. The
+  // stiffness monitor (the current contacts' critical step) every 500.
+  constexpr std::int64_t health_every = 100, monitor_every = 500;
+  io::Snapshot last_good = io::snapshot_of(world);
+  std::int64_t last_good_step = 0;
+  const EnergyAudit audit(world);
+  auto check_health = [&] {
+    world.check_health();
+    audit.check(world);
+    last_good = io::snapshot_of(world);
+    last_good_step = world.steps();
+  };
   double smallest_critical = world.current_mode_steps().critical();
   bool warned = false;
   auto monitor = [&] {
-    world.check_health();
     const double now = world.current_mode_steps().critical();
     smallest_critical = std::min(smallest_critical, now);
     if (!warned && std::isfinite(now) && ts.dt > spec.time.safety * now * 1.5) {
@@ -165,6 +178,7 @@ int run_with(const scene::SceneSpec& spec, const RunOptions& options) {
   try {
     for (std::int64_t s = 1; s <= total_steps; ++s) {
       world.step();
+      if (s % health_every == 0) check_health();
       if (s % monitor_every == 0) monitor();
       if (s % spec.output.every == 0) write_rows();
       if (spec.output.snapshot_every > 0 && s % spec.output.snapshot_every == 0)
@@ -175,13 +189,21 @@ int run_with(const scene::SceneSpec& spec, const RunOptions& options) {
         return m.str();
       });
     }
+    check_health();
     monitor();
-  } catch (const InstabilityError&) {
+  } catch (const InstabilityError& e) {
     // Keep what was written up to here: it describes the run until it went wrong.
     progress.finish();
     trajectory.commit();
     series.commit();
-    throw;
+    const fs::path kept = out / "snapshots" / "last-good.csv";
+    io::write_snapshot_csv(kept, last_good);
+    std::ostringstream m;
+    m << e.what() << ". The time step is " << ts.dt << " s ("
+      << (ts.automatic ? "chosen automatically" : "time.dt") << "); the critical step expected at the working force "
+      << ts.working_force << " N is " << critical << " s. The last state that passed the check (step " << last_good_step
+      << ") is in " << kept.string() << "; series.csv and trajectory.csv run up to the failure";
+    throw InstabilityError(m.str());
   }
   progress.finish();
   const double wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
