@@ -1527,3 +1527,106 @@ steps = 2000
   CHECK(fs::exists(out / "series.csv"));
   CHECK_FALSE(fs::exists(out / "summary.json"));
 }
+
+TEST_CASE("Degenerate but legal scenes run and give the analytic answer: one particle, zero gravity, zero friction",
+          "[cli][run][stability]") {
+  const TempDir dir;
+  const std::string material = R"([[materials]]
+name = "sand"
+density = 2650.0
+shear_modulus = 29.0e9
+poisson = 0.3
+)";
+  auto final_state = [&](const std::string& name, const std::string& scene) {
+    const fs::path file = dir.write(name + ".toml", scene);
+    const fs::path out = dir.path() / name;
+    const auto r = run_main({"run", file.string(), "--out", out.string(), "--no-progress"});
+    INFO(name << ": " << r.err);
+    REQUIRE(r.status == 0);
+    const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
+    CHECK(std::isfinite(summary.at("final_kinetic_energy_j").get<double>()));
+    return std::pair{summary, interphase::io::read_snapshot(out / "snapshots" / "final.csv").snapshot};
+  };
+
+  SECTION("one particle, no walls, no [[friction]]: a free fall, exact for velocity Verlet") {
+    const auto [summary, s] = final_state("one", "[model]\ngravity = [0.0, -9.81]\n\n" + material + R"(
+[[particles]]
+id = 7
+x = 0.0
+y = 0.0
+radius = 0.0005
+vx = 0.01
+material = "sand"
+
+[time]
+duration = 0.01
+)");
+    CHECK(summary.at("particles").get<int>() == 1);
+    const double t = summary.at("simulated_time_s").get<double>();
+    REQUIRE(s.id.size() == 1);
+    CHECK_THAT(s.vy[0], Catch::Matchers::WithinRel(-9.81 * t, 1e-9));
+    CHECK_THAT(s.y[0], Catch::Matchers::WithinRel(-0.5 * 9.81 * t * t, 1e-9));
+    CHECK_THAT(s.x[0], Catch::Matchers::WithinRel(0.01 * t, 1e-9));
+  }
+  SECTION("zero gravity: two undamped grains collide, momentum and energy come back") {
+    const auto [summary, s] = final_state("space", material + R"(
+[[friction]]
+pair = ["sand", "sand"]
+sliding = 0.5
+
+[[particles]]
+id = 1
+x = -0.0006
+y = 0.0
+radius = 0.0005
+vx = 0.2
+material = "sand"
+
+[[particles]]
+id = 2
+x = 0.0006
+y = 0.0001
+radius = 0.0005
+vx = -0.2
+material = "sand"
+
+[time]
+duration = 0.005
+)");
+    REQUIRE(s.id.size() == 2);
+    CHECK(std::abs(s.vx[0] + s.vx[1]) < 1e-12);  // equal masses: the momentum stays zero
+    CHECK(std::abs(s.vy[0] + s.vy[1]) < 1e-12);
+    const double speed2 = s.vx[0] * s.vx[0] + s.vy[0] * s.vy[0] + s.vx[1] * s.vx[1] + s.vy[1] * s.vy[1];
+    // Off-centre: some energy goes into spin and sliding friction takes a little; most returns.
+    CHECK(speed2 < 2 * 0.2 * 0.2 * (1 + 1e-6));
+    CHECK(speed2 > 0.8 * 2 * 0.2 * 0.2);
+    CHECK(s.vx[0] < 0.0);  // they rebounded
+  }
+  SECTION("zero friction: a grain sliding on a floor keeps its speed and never spins") {
+    const auto [summary, s] = final_state("slide", "[model]\ngravity = [0.0, -9.81]\ndamping_normal = 0.5\n\n" + material + R"(
+[[friction]]
+pair = ["sand", "sand"]
+sliding = 0.0
+
+[[particles]]
+id = 1
+x = 0.0
+y = 0.0005
+radius = 0.0005
+vx = 0.05
+omega = 0.0
+material = "sand"
+
+[[walls]]
+points = [[-0.01, 0.0], [0.01, 0.0]]
+material = "sand"
+
+[time]
+duration = 0.02
+)");
+    REQUIRE(s.id.size() == 1);
+    CHECK_THAT(s.vx[0], Catch::Matchers::WithinRel(0.05, 1e-12));
+    CHECK(s.omega[0] == 0.0);
+    CHECK(std::abs(s.y[0] - 0.0005) < 1e-6);  // resting on the floor, up to its Hertz overlap
+  }
+}

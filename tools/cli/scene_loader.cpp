@@ -387,12 +387,14 @@ void read_time(const Table& t, scene::TimeSpec& time) {
   }
 }
 
-/// Every pair of materials that can meet needs a [[friction]] entry.
+/// Every pair of materials that can meet needs a [[friction]] entry (a lone particle of a
+/// material cannot meet its own).
 void check_friction_coverage(const Ctx& c, const SceneSpec& spec,
                              const std::vector<const toml::node*>& wall_nodes) {
   const std::size_t n = spec.materials.size();
-  std::vector<char> in_particles(n, 0), has(n * n, 0);
-  for (const auto& p : spec.particles) in_particles[p.material] = 1;
+  std::vector<std::size_t> in_particles(n, 0);
+  std::vector<char> has(n * n, 0);
+  for (const auto& p : spec.particles) ++in_particles[p.material];
   for (const auto& f : spec.friction) has[f.material_a * n + f.material_b] = has[f.material_b * n + f.material_a] = 1;
   auto need = [&](std::size_t a, std::size_t b, const toml::node* at, const std::string& why) {
     if (has[a * n + b]) return;
@@ -403,7 +405,7 @@ void check_friction_coverage(const Ctx& c, const SceneSpec& spec,
   for (std::size_t a = 0; a < n; ++a) {
     if (!in_particles[a]) continue;
     for (std::size_t b = a; b < n; ++b) {
-      if (!in_particles[b]) continue;
+      if (!in_particles[b] || (a == b && in_particles[a] < 2)) continue;
       need(a, b, nullptr,
            a == b ? "particles of " + quote(spec.materials[a].name) + " touch each other"
                   : "particles of " + quote(spec.materials[a].name) + " touch particles of " +
