@@ -69,6 +69,9 @@ BENCHMARK_TEMPLATE(contact_kernel, FrictionlessModel, true)->Arg(64000)->Unit(be
 BENCHMARK(cell_list_build)->Arg(8000)->Arg(64000)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(full_step, FullModel)->Args({8000, 1})->Args({8000, 2})->Args({64000, 1})->Args({64000, 2})
     ->Unit(benchmark::kMicrosecond)->UseRealTime();
+// Cost against particle count (bench/scaling.py draws it): one thread, 2,000 to 1,000,000.
+BENCHMARK_TEMPLATE(full_step, FullModel)->Name("scaling/full_step<FullModel>")->ArgsProduct({{2000, 8000, 32000, 128000, 512000, 1000000}, {1}})
+    ->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK_TEMPLATE(full_step, FullModel, MixedPrecision)->Args({8000, 1})->Args({64000, 1})
     ->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK_TEMPLATE(full_step, NoRollingModel)->Args({8000, 1})->Args({64000, 1})->Unit(benchmark::kMicrosecond)->UseRealTime();

@@ -22,6 +22,7 @@ World<Model, Precision> dense_packing(std::size_t n, unsigned seed = 1) {
   Model model;
   if constexpr (Model::has_damping) model.damping = {0.5, 0.5};
   World<Model, Precision> w(model, {m}, table);
+  w.reserve(n);
   const auto nx = static_cast<std::size_t>(std::sqrt(static_cast<double>(n)));
   const std::size_t ny = (n + nx - 1) / nx;
   const double s = 1.0e-3;

@@ -62,11 +62,22 @@ class AlignedVector {
 
   void clear() noexcept { size_ = 0; }
 
+  /// Grows by half at least, so n calls of resize(size() + 1) cost O(n). Past the size the
+  /// storage holds zeros or earlier values, never garbage: padded SIMD reads see defined numbers.
   void resize(std::size_t n, T value = T{}) {
-    if (n > capacity_) grow(n);
-    // Fill the new elements and the padding, so padded SIMD reads see defined values.
-    std::fill(data() + std::min(size_, n), data() + capacity_, value);
+    if (n > capacity_) grow(std::max(n, capacity_ + capacity_ / 2));
+    if (n > size_) std::fill(data() + size_, data() + n, value);
     size_ = n;
+  }
+
+  /// Capacity for at least n elements (rounded up to whole lines), so filling to n moves nothing.
+  void reserve(std::size_t n) {
+    if (n > capacity_) grow(n);
+  }
+
+  /// Gives back the capacity beyond the size (rounded up to whole lines).
+  void shrink_to_fit() {
+    if (round_up(size_) < capacity_) grow(size_);
   }
 
   void push_back(const T& value) {
@@ -92,8 +103,14 @@ class AlignedVector {
     std::memset(static_cast<void*>(data_.get()), 0, cap * sizeof(T));
   }
 
+  /// Moves the elements to fresh zeroed storage of round_up(n) >= size elements.
   void grow(std::size_t n) {
     const std::size_t cap = round_up(n);
+    if (cap == 0) {
+      data_.reset();
+      capacity_ = 0;
+      return;
+    }
     std::unique_ptr<T[], Free> fresh(
         static_cast<T*>(::operator new[](cap * sizeof(T), std::align_val_t{simd_alignment})));
     std::memset(static_cast<void*>(fresh.get()), 0, cap * sizeof(T));

@@ -75,6 +75,10 @@ class ParticleStore<FieldList<Fields...>> {
     (array<Fields>().resize(n), ...);
     size_ = n;
   }
+  /// Room for n particles in every field, so adding up to n moves nothing.
+  void reserve(std::size_t n) { (array<Fields>().reserve(n), ...); }
+  /// Gives back the room beyond size() in every field.
+  void shrink_to_fit() { (array<Fields>().shrink_to_fit(), ...); }
 
   template <class F>
   std::span<typename F::type> get() noexcept {

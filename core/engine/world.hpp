@@ -120,6 +120,12 @@ class World {
     return static_cast<std::int32_t>(k);
   }
 
+  /// Room for n particles in all, so that adding them moves no array.
+  void reserve(std::size_t n) {
+    store_.reserve(n);
+    index_of_tag_.reserve(n);
+  }
+
   std::size_t add_wall(Wall wall) {
     if (wall.points() < 2) throw std::invalid_argument("World::add_wall: a wall needs at least two points");
     if (wall.segment_material.size() != wall.segments())
@@ -172,6 +178,7 @@ class World {
 
   /// Builds the neighbour lists and the forces of the initial state. step() calls it if needed.
   void initialise() {
+    store_.shrink_to_fit();
     if (skin_ <= 0.0) skin_ = default_skin();
     rebuild(false);
     compute_forces();

@@ -58,6 +58,7 @@ World<Model> build_world(const SceneSpec& spec) {
   if constexpr (std::is_same_v<typename Model::damping_slot, ViscousDamping>) model.damping = damping_of(spec.model);
   World<Model> w(model, materials, table,
                  spec.model.mass == MassModel::sphere ? interphase::MassModel::sphere : interphase::MassModel::disk);
+  w.reserve(spec.particles.size());
   for (const auto& p : spec.particles)
     w.add_particle(p.id, p.x, p.y, p.radius, static_cast<std::int32_t>(p.material), p.vx, p.vy, p.omega);
   for (const auto& wall : spec.walls) {

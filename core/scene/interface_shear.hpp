@@ -440,6 +440,7 @@ class InterfaceShearTest {
         throw std::runtime_error("interface shear: could not place particle " + std::to_string(k) +
                                  " of " + std::to_string(n) + "; lower initial_radius_fraction");
     }
+    world_.reserve(n);
     for (std::size_t k = 0; k < n; ++k)
       world_.add_particle(static_cast<std::int64_t>(k + 1), px[k], py[k], radii[k], grain);
   }

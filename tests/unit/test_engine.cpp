@@ -177,7 +177,11 @@ TEST_CASE("One and two threads give bit-identical trajectories", "[engine][omp]"
     w.set_gravity(0.0, -9.81);
     w.set_reorder_every(1);
     w.set_time_step(0.2 * w.mode_steps_at_force(w.estimated_working_force()).critical());
-    w.run(1000);
+    // Forced rebuilds with live springs: the parallel build and the spring restore run too.
+    for (int round = 0; round < 10; ++round) {
+      w.run(100);
+      w.refresh_neighbours();
+    }
     REQUIRE(w.neighbours().size() >= parallel_threshold);
     std::vector<double> state;
     for (std::int32_t tag = 0; tag < static_cast<std::int32_t>(w.size()); ++tag) {
