@@ -47,10 +47,14 @@ target_include_directories(interphase INTERFACE
   $<BUILD_INTERFACE:${_ip_build_include}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(interphase INTERFACE Eigen3::Eigen OpenMP::OpenMP_CXX)
-# The contact kernels vectorise only if sqrt need not set errno. This is the one code-generation
-# flag the library passes on to its users (no -O, no -march): C++ code does not read errno
-# after <cmath> calls, and without it the kernels run scalar, 2.6 times slower.
-target_compile_options(interphase INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>)
+# The contact kernels vectorise only if sqrt need not set errno and if a conversion between
+# float and double may be computed for a lane that does not use it (GCC will not if-convert an
+# operation that "could trap" under the default -ftrapping-math; the float kernel of
+# MixedPrecision then runs scalar). These are the two code-generation flags the library passes
+# on to its users (no -O, no -march): neither changes a computed value; C++ code does not read
+# errno after <cmath> calls, and nothing here unmasks floating-point traps. Without them the
+# kernels run 2.4 times slower.
+target_compile_options(interphase INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno -fno-trapping-math>)
 
 # Flags for this project's own targets only; never forced on consumers.
 add_library(interphase_project_flags INTERFACE)
