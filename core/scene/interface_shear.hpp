@@ -52,8 +52,9 @@ struct PreparationReport {
   bool converged = false;
 };
 
-/// The lower boundary, top and side walls, particles and protocol on a World of Model.
-template <class Model>
+/// The lower boundary, top and side walls, particles and protocol on a World of Model, in the
+/// precision policy Precision.
+template <class Model, class Precision = DoublePrecision>
 class InterfaceShearTest {
  public:
   /// Materials: the grains, the top and side walls, the dead zones and the rough section.
@@ -65,8 +66,8 @@ class InterfaceShearTest {
     place_particles();
   }
 
-  [[nodiscard]] World<Model>& world() noexcept { return world_; }
-  [[nodiscard]] const World<Model>& world() const noexcept { return world_; }
+  [[nodiscard]] World<Model, Precision>& world() noexcept { return world_; }
+  [[nodiscard]] const World<Model, Precision>& world() const noexcept { return world_; }
   [[nodiscard]] const InterfaceShearSpec& spec() const noexcept { return spec_; }
   [[nodiscard]] const Profile& surface() const noexcept { return surface_; }
   [[nodiscard]] Roughness surface_roughness() const { return roughness(surface_, spec_.d50()); }
@@ -311,14 +312,14 @@ class InterfaceShearTest {
   }
 
  private:
-  static World<Model> make_world(const InterfaceShearSpec& s) {
+  static World<Model, Precision> make_world(const InterfaceShearSpec& s) {
     const ElasticMaterial m{s.density * s.density_scaling, s.shear_modulus, s.poisson};
     PairTable table(4);
     for (std::int32_t a = 0; a < 4; ++a)
       for (std::int32_t b = a; b < 4; ++b) table.set(static_cast<std::size_t>(a), static_cast<std::size_t>(b), make_pair_params(m, m, 0.0, 0.0));
     Model model;
     if constexpr (std::is_same_v<typename Model::damping_slot, ViscousDamping>) model.damping = {s.damping_normal, s.damping_tangential};
-    World<Model> w(model, {m, m, m, m}, table, s.mass);
+    World<Model, Precision> w(model, {m, m, m, m}, table, s.mass);
     w.set_reorder_every(20);
     return w;
   }
@@ -523,7 +524,7 @@ class InterfaceShearTest {
   }
 
   InterfaceShearSpec spec_;
-  World<Model> world_;
+  World<Model, Precision> world_;
   Profile surface_;
   std::array<std::size_t, 2> rough_{0, 0};
   PreparationReport preparation_;

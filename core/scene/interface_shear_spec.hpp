@@ -39,6 +39,9 @@ struct InterfaceShearSpec {
   // Materials and contacts (section 3.3.1).
   double density = 2650.0, shear_modulus = 29.0e9, poisson = 0.3;
   MassModel mass = MassModel::disk;  ///< disk: pi r^2 rho (a disk 1 m thick, PFC2D's); sphere: 4/3 pi r^3 rho
+  /// The engine's precision policy (core/engine/precision.hpp): double, or mixed (float pair
+  /// arithmetic after double position differences).
+  enum class Precision { double_precision, mixed } precision = Precision::double_precision;
   double friction_particles = 0.5;
   /// The paper's "particle to surface asperity friction coefficient 0.05": the faces of the
   /// rough section are nearly frictionless, so the interface resists by the asperities' slopes

@@ -412,6 +412,8 @@ TEST_CASE("Each kind of bad scene is an InputError naming the file, the line, th
        {"p.csv:4: column x: must increase from row to row"}},
       {"interface_shear measured without a profile", "[interface_shear.surface]\nkind = \"measured\"\n", "", {},
        {"interface_shear.surface.profile: kind = \"measured\" needs profile"}},
+      {"interface_shear with an unknown precision", "[interface_shear]\nprecision = \"half\"\n", "", {},
+       {"scene.toml:2: interface_shear.precision:", "half", "double", "mixed"}},
       {"interface_shear with a negative checkpoint interval", "[interface_shear]\ncheckpoint_minutes = -1.0\n", "", {},
        {"scene.toml:2: interface_shear.checkpoint_minutes:"}},
       {"interface_shear with an expected porosity above one", "[interface_shear.preparation]\nexpected_porosity = 1.5\n", "", {},
@@ -1629,4 +1631,21 @@ duration = 0.02
     CHECK(s.omega[0] == 0.0);
     CHECK(std::abs(s.y[0] - 0.0005) < 1e-6);  // resting on the floor, up to its Hertz overlap
   }
+}
+
+TEST_CASE("The interface shear test runs in the mixed precision policy and says so", "[cli][run][slow]") {
+  const TempDir dir;
+  const fs::path file = dir.write("shear.toml", tiny_shear());
+  const fs::path out = dir.path() / "mixed";
+  const auto r = run_main({"run", file.string(), "--out", out.string(), "--no-progress", "--no-figures", "--set",
+                           "interface_shear.precision=\"mixed\""});
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(slurp(out / "summary.json"));
+  CHECK(j.at("precision").get<std::string>() == "mixed");
+  // A different rounding is a different trajectory of a chaotic system: the same physics, not
+  // the same numbers (the tiny box's peaks differ by a few hundredths).
+  const double peak = j.at("peak_stress_ratio").get<double>();
+  CHECK(peak > 0.2);
+  CHECK(peak < 0.8);
 }

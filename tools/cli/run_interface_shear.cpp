@@ -156,7 +156,7 @@ std::string surface_csv(const scene::Profile& p) {
 }
 
 /// One interface shear run, fresh or resumed from a checkpoint.
-template <class Model>
+template <class Model, class Precision>
 class ShearRun {
  public:
   ShearRun(const fs::path& source, const InterfaceShearSpec& spec, const RunOptions& options)
@@ -376,6 +376,7 @@ class ShearRun {
     j["scene"] = source_.string();
     j["scene_type"] = "interface_shear";
     j["model"] = Model::describe();
+    j["precision"] = std::string(Precision::name);
     j["particles"] = world.size();
     j["steps"] = world.steps();
     j["preparation_steps"] = record_.steps_before_shear;
@@ -438,7 +439,7 @@ class ShearRun {
   InterfaceShearSpec spec_;
   RunOptions options_;
   fs::path out_;
-  std::optional<InterfaceShearTest<Model>> test_;
+  std::optional<InterfaceShearTest<Model, Precision>> test_;
   ShearRecord record_;
   bool resumed_ = false;
   std::optional<io::Snapshot> last_good_;  ///< the state at the last health check it passed
@@ -447,6 +448,16 @@ class ShearRun {
   RunStatusFile status_{options_.status_file};
 };
 
+/// f(ShearRun&&) for the scene's model bundle and precision policy.
+template <class F>
+int with_shear_run(const fs::path& source, const InterfaceShearSpec& s, const RunOptions& o, F&& f) {
+  auto pick = [&]<class Model>() {
+    if (s.precision == InterfaceShearSpec::Precision::mixed) return f(ShearRun<Model, MixedPrecision>(source, s, o));
+    return f(ShearRun<Model, DoublePrecision>(source, s, o));
+  };
+  return s.rolling ? pick.template operator()<FullModel>() : pick.template operator()<NoRollingModel>();
+}
+
 }  // namespace
 
 int run_interface_shear(const scene::SceneSpec& spec, const RunOptions& options) {
@@ -454,8 +465,7 @@ int run_interface_shear(const scene::SceneSpec& spec, const RunOptions& options)
   const InterfaceShearSpec& s = *spec.interface_shear;
   RunOptions o = options;
   if (o.scene_file.empty()) o.scene_file = spec.source;
-  if (s.rolling) return ShearRun<FullModel>(spec.source, s, o).run();
-  return ShearRun<NoRollingModel>(spec.source, s, o).run();
+  return with_shear_run(spec.source, s, o, [](auto&& run) { return run.run(); });
 }
 
 int resume_interface_shear(const fs::path& dir, RunOptions options) {
@@ -490,12 +500,10 @@ int resume_interface_shear(const fs::path& dir, RunOptions options) {
     const scene::SceneSpec spec = load_scene(scene, options.overrides);
     if (!spec.interface_shear) throw InputError(file.string() + ": the checkpoint's scene is not an interface shear test");
     const InterfaceShearSpec& s = *spec.interface_shear;
-    auto resume = [&](auto run) {
+    return with_shear_run(spec.source, s, options, [&](auto&& run) {
       run.restore(r);
       return run.run();
-    };
-    if (s.rolling) return resume(ShearRun<FullModel>(spec.source, s, options));
-    return resume(ShearRun<NoRollingModel>(spec.source, s, options));
+    });
   } catch (const StateError& e) {
     throw InputError(file.string() + ": " + e.what());
   }

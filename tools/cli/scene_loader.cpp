@@ -423,15 +423,17 @@ void check_friction_coverage(const Ctx& c, const SceneSpec& spec,
 // ---- [interface_shear] ----------------------------------------------------------------------
 
 constexpr std::array<std::string_view, 1> interface_top_keys{"interface_shear"};
-constexpr std::array<std::string_view, 22> interface_keys{
+constexpr std::array<std::string_view, 23> interface_keys{
     "length", "height", "dead_zone", "normal_stress", "shear_velocity", "target_inertial_number",
     "quasi_static_limit", "shear_displacement", "snapshots", "columns", "column_width_d50", "density_scaling",
     "thickness", "safety", "output_interval", "checkpoint_minutes", "max_overlap_fraction", "surface", "sample", "material", "contact",
-    "preparation"};
+    "preparation", "precision"};
 constexpr std::array<std::string_view, 11> surface_keys{
     "kind", "rt_d50", "sw_d50", "sr_d50", "apex", "height_spread", "width_spread", "spacing_spread", "skew", "seed", "profile"};
 constexpr std::array<std::string_view, 4> sample_keys{"d_min", "d_max", "seed", "porosity"};
 constexpr std::array<std::string_view, 4> is_material_keys{"density", "shear_modulus", "poisson", "mass"};
+constexpr std::array<Choice<scene::InterfaceShearSpec::Precision>, 2> precisions{
+    {{"double", scene::InterfaceShearSpec::Precision::double_precision}, {"mixed", scene::InterfaceShearSpec::Precision::mixed}}};
 constexpr std::array<Choice<MassModel>, 2> body_masses{{{"sphere", MassModel::sphere}, {"disk", MassModel::disk}}};
 constexpr std::array<std::string_view, 9> contact_keys{
     "rolling", "friction_particles", "friction_surface", "friction_walls", "friction_dead_zone", "friction_preparation",
@@ -489,6 +491,7 @@ scene::InterfaceShearSpec read_interface_shear(const Ctx& c, const toml::table& 
   num(t, "dead_zone", s.dead_zone, non_negative);
   if (!(s.length > 2.0 * s.dead_zone)) t.fail("dead_zone", "two dead zones of " + fmt(s.dead_zone) + " m leave no rough section in a box " + fmt(s.length) + " m long");
   num(t, "normal_stress", s.normal_stress, positive);
+  s.precision = t.opt("precision", t.choice(precisions)).value_or(s.precision);
   s.shear_velocity = t.auto_or_number("shear_velocity", positive);
   num(t, "target_inertial_number", s.target_inertial_number, positive);
   num(t, "quasi_static_limit", s.quasi_static_limit, positive);
