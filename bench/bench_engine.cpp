@@ -4,6 +4,8 @@
 
 #include <omp.h>
 
+#include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "packings.hpp"
@@ -58,7 +60,56 @@ void full_step(benchmark::State& state) {
   state.counters["rebuilds"] = static_cast<double>(w.statistics().neighbour_rebuilds);
 }
 
+// ---- the ceiling: what one core can do of the kernel's three kinds of work ----------------
+// bench/ceiling.py combines these with the kernel's counts per pair into an upper bound.
+
+/// Vectorised divisions (kind 0) or square roots (kind 1) of independent doubles: one result
+/// per item.
+template <int kind>
+void ceiling_divide_sqrt(benchmark::State& state) {
+  const std::size_t n = 4096;
+  AlignedVector<double> a(n), b(n), out(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    a[k] = 1.0 + 1e-3 * static_cast<double>(k);
+    b[k] = 3.0 - 1e-4 * static_cast<double>(k);
+  }
+  for (auto _ : state) {
+    const double* pa = a.data();
+    const double* pb = b.data();
+    double* po = out.data();
+#pragma omp simd
+    for (std::size_t k = 0; k < n; ++k) po[k] = kind == 0 ? pa[k] / pb[k] : std::sqrt(pa[k]);
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(n));
+}
+
+/// Gathers of doubles at the neighbour list's own indices (i and j of each pair) from a
+/// particle array of the benchmark packing: the kernel's access pattern, one item per load.
+void ceiling_gather(benchmark::State& state) {
+  auto w = bench::dense_packing<FullModel>(static_cast<std::size_t>(state.range(0)));
+  const auto& nl = w.neighbours();
+  const std::size_t m = nl.size();
+  const double* x = w.particles().data<field::X>();
+  const std::int32_t* pi = nl.i();
+  const std::int32_t* pj = nl.j();
+  AlignedVector<double> out(m);
+  for (auto _ : state) {
+    double* po = out.data();
+#pragma omp simd
+    for (std::size_t k = 0; k < m; ++k) po[k] = x[pj[k]] - x[pi[k]];
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(2 * m));
+}
+
 }  // namespace
+
+BENCHMARK_TEMPLATE(ceiling_divide_sqrt, 0)->Name("ceiling/divide");
+BENCHMARK_TEMPLATE(ceiling_divide_sqrt, 1)->Name("ceiling/sqrt");
+BENCHMARK(ceiling_gather)->Name("ceiling/gather")->Arg(64000);
 
 BENCHMARK_TEMPLATE(contact_kernel, FullModel, true)->Arg(64000)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(contact_kernel, FullModel, false)->Arg(64000)->Unit(benchmark::kMicrosecond);

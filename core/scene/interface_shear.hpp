@@ -455,7 +455,7 @@ class InterfaceShearTest {
     world_.scale_radii(1.0 / spec_.initial_radius_fraction);
     world_.set_time_step(spec_.safety * world_.mode_steps_at_force(working_force_).critical());
     world_.scale_radii(spec_.initial_radius_fraction);
-    world_.set_skin(0.1 * spec_.d50());
+    world_.set_skin(spec_.skin_d50 * spec_.d50());
   }
 
   /// The wall speed that keeps the sample quasi-static: the strain rate of an inertial number

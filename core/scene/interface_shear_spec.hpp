@@ -42,6 +42,7 @@ struct InterfaceShearSpec {
   /// The engine's precision policy (core/engine/precision.hpp): double, or mixed (float pair
   /// arithmetic after double position differences).
   enum class Precision { double_precision, mixed } precision = Precision::double_precision;
+  double skin_d50 = 0.1;  ///< neighbour skin in D50: pairs closer than r_i + r_j + skin are listed
   double friction_particles = 0.5;
   /// The paper's "particle to surface asperity friction coefficient 0.05": the faces of the
   /// rough section are nearly frictionless, so the interface resists by the asperities' slopes

@@ -90,6 +90,7 @@ struct ShearRecord {
   std::string series = series_header, columns = columns_header;
   double peak = 0.0, peak_at = 0.0, max_dilation = 0.0, max_inertial = 0.0;
   double smallest_critical = std::numeric_limits<double>::infinity();  ///< of the contacts, s
+  double max_overlap_ratio = 0.0;  ///< the deepest overlap over its smaller radius at a row of the shear
   bool stiffness_warned = false;
   std::vector<std::array<double, 2>> ratios;  // (displacement, stress ratio)
   io::Snapshot initial;
@@ -112,7 +113,7 @@ struct ShearRecord {
   void serialize(Archive& a) {
     a(series);
     a(columns);
-    for (double* v : {&peak, &peak_at, &max_dilation, &max_inertial, &smallest_critical, &seconds, &shear_seconds}) a(*v);
+    for (double* v : {&peak, &peak_at, &max_dilation, &max_inertial, &smallest_critical, &max_overlap_ratio, &seconds, &shear_seconds}) a(*v);
     a(stiffness_warned);
     a(ratios);
     a(initial.time);
@@ -285,6 +286,7 @@ class ShearRun {
   void monitor_stiffness() {
     const auto& world = test_->world();
     check_health();
+    record_.max_overlap_ratio = std::max(record_.max_overlap_ratio, world.max_overlap_ratio());
     const double now = world.current_mode_steps().critical();
     record_.smallest_critical = std::min(record_.smallest_critical, now);
     if (!record_.stiffness_warned && std::isfinite(now) && world.time_step() > 1.5 * spec_.safety * now) {
@@ -382,6 +384,7 @@ class ShearRun {
     j["preparation_steps"] = record_.steps_before_shear;
     j["dt_s"] = world.time_step();
     j["rayleigh_dt_s"] = world.rayleigh_step();
+    j["max_overlap_ratio"] = record_.max_overlap_ratio;
     j["smallest_critical_step_s"] =
         std::isfinite(record_.smallest_critical) ? nlohmann::json(record_.smallest_critical) : nlohmann::json(nullptr);
     j["wall_seconds"] = record_.seconds;

@@ -423,11 +423,11 @@ void check_friction_coverage(const Ctx& c, const SceneSpec& spec,
 // ---- [interface_shear] ----------------------------------------------------------------------
 
 constexpr std::array<std::string_view, 1> interface_top_keys{"interface_shear"};
-constexpr std::array<std::string_view, 23> interface_keys{
+constexpr std::array<std::string_view, 24> interface_keys{
     "length", "height", "dead_zone", "normal_stress", "shear_velocity", "target_inertial_number",
     "quasi_static_limit", "shear_displacement", "snapshots", "columns", "column_width_d50", "density_scaling",
     "thickness", "safety", "output_interval", "checkpoint_minutes", "max_overlap_fraction", "surface", "sample", "material", "contact",
-    "preparation", "precision"};
+    "preparation", "precision", "skin_d50"};
 constexpr std::array<std::string_view, 11> surface_keys{
     "kind", "rt_d50", "sw_d50", "sr_d50", "apex", "height_spread", "width_spread", "spacing_spread", "skew", "seed", "profile"};
 constexpr std::array<std::string_view, 4> sample_keys{"d_min", "d_max", "seed", "porosity"};
@@ -492,6 +492,7 @@ scene::InterfaceShearSpec read_interface_shear(const Ctx& c, const toml::table& 
   if (!(s.length > 2.0 * s.dead_zone)) t.fail("dead_zone", "two dead zones of " + fmt(s.dead_zone) + " m leave no rough section in a box " + fmt(s.length) + " m long");
   num(t, "normal_stress", s.normal_stress, positive);
   s.precision = t.opt("precision", t.choice(precisions)).value_or(s.precision);
+  num(t, "skin_d50", s.skin_d50, positive);
   s.shear_velocity = t.auto_or_number("shear_velocity", positive);
   num(t, "target_inertial_number", s.target_inertial_number, positive);
   num(t, "quasi_static_limit", s.quasi_static_limit, positive);
