@@ -25,6 +25,9 @@ struct PairKernelParticles {
   const double* inv_mass;
   const double* inv_inertia;
   const std::int32_t* material;
+  /// The material of every particle when they all share one (the pair constants are then the
+  /// same for every pair and are broadcast instead of gathered: 7 fewer loads per pair), or -1.
+  std::int32_t uniform_material = -1;
 };
 
 /// A list of pairs (i, j) with their springs; springs may be null when the model keeps none.
@@ -51,8 +54,8 @@ namespace detail {
 /// One pair in arithmetic type T. Positions are subtracted in double, and so is the overlap's
 /// cancellation when T is narrower (MixedPrecision); the rest follows in T. Always inlined,
 /// so the loop around it can be vectorised.
-template <class Model, class T>
-INTERPHASE_ALWAYS_INLINE inline void pair_contact(const Model& model, const PairTable::View& table,
+template <class Model, class T, class Constants>
+INTERPHASE_ALWAYS_INLINE inline void pair_contact(const Model& model, const Constants& constants,
                                                   PairKernelParticles p, PairKernelPairs pairs,
                                                   PairKernelResults<T> out, std::size_t k, T dt) {
   const std::int32_t i = pairs.i[k];
@@ -103,8 +106,7 @@ INTERPHASE_ALWAYS_INLINE inline void pair_contact(const Model& model, const Pair
       c.i_roll = ii * ij / (ii + ij);
     }
   }
-  const PairParams params =
-      table(static_cast<std::size_t>(p.material[i]) * table.materials + static_cast<std::size_t>(p.material[j]));
+  const PairParams params = constants(p, i, j);
   T st = T(0), sr = T(0);
   if constexpr (Model::has_friction) st = T(pairs.spring_t[k]);
   if constexpr (Model::has_rolling) sr = T(pairs.spring_r[k]);
@@ -120,6 +122,23 @@ INTERPHASE_ALWAYS_INLINE inline void pair_contact(const Model& model, const Pair
   }
 }
 
+/// The constants of a pair, gathered by the particles' materials.
+struct GatheredConstants {
+  PairTable::View table;
+  INTERPHASE_ALWAYS_INLINE PairParams operator()(const PairKernelParticles& p, std::int32_t i, std::int32_t j) const noexcept {
+    return table(static_cast<std::size_t>(p.material[i]) * table.materials + static_cast<std::size_t>(p.material[j]));
+  }
+};
+
+/// The constants every pair shares when all particles are of one material.
+struct UniformConstants {
+  PairParams params;
+  INTERPHASE_ALWAYS_INLINE PairParams operator()(const PairKernelParticles&, std::int32_t, std::int32_t) const noexcept {
+    // Member by member: a whole-struct copy inside the loop stops GCC from vectorising it.
+    return {params.e_star, params.g_star, params.hertz, params.kn_factor, params.kt_factor, params.sliding, params.rolling};
+  }
+};
+
 }  // namespace detail
 
 /// Pairs [begin, end), vectorised: a SIMD body over batches of pairs plus a scalar tail. The
@@ -132,10 +151,19 @@ void compute_pair_forces(const Model& model, const PairTable& table, const PairK
   const PairKernelParticles pc = p;
   const PairKernelPairs qc = pairs;
   const PairKernelResults<T> oc = out;
-  const PairTable::View tab = table.view();
   const T h = T(dt);
-  INTERPHASE_SIMD_LOOP
-  for (std::size_t k = begin; k < end; ++k) detail::pair_contact(model, tab, pc, qc, oc, k, h);
+  // Two plain loops, not one generic lambda: captured by reference, the arrays' pointers may
+  // alias the outputs as far as GCC knows, and the full model's loop stayed scalar.
+  if (pc.uniform_material >= 0) {
+    const auto m = static_cast<std::size_t>(pc.uniform_material);
+    const detail::UniformConstants constants{table(m, m)};
+    INTERPHASE_SIMD_LOOP
+    for (std::size_t k = begin; k < end; ++k) detail::pair_contact(model, constants, pc, qc, oc, k, h);
+  } else {
+    const detail::GatheredConstants constants{table.view()};
+    INTERPHASE_SIMD_LOOP
+    for (std::size_t k = begin; k < end; ++k) detail::pair_contact(model, constants, pc, qc, oc, k, h);
+  }
 }
 
 /// The same pairs one at a time, never vectorised: the reference the SIMD path is tested against.
@@ -144,10 +172,17 @@ INTERPHASE_NO_VECTORIZE void compute_pair_forces_scalar(const Model& model, cons
                                                         const PairKernelParticles& p, const PairKernelPairs& pairs,
                                                         const PairKernelResults<T>& out, std::size_t begin,
                                                         std::size_t end, double dt) {
-  const PairTable::View tab = table.view();
   const T h = T(dt);
-  INTERPHASE_SCALAR_LOOP
-  for (std::size_t k = begin; k < end; ++k) detail::pair_contact(model, tab, p, pairs, out, k, h);
+  if (p.uniform_material >= 0) {
+    const auto m = static_cast<std::size_t>(p.uniform_material);
+    const detail::UniformConstants constants{table(m, m)};
+    INTERPHASE_SCALAR_LOOP
+    for (std::size_t k = begin; k < end; ++k) detail::pair_contact(model, constants, p, pairs, out, k, h);
+  } else {
+    const detail::GatheredConstants constants{table.view()};
+    INTERPHASE_SCALAR_LOOP
+    for (std::size_t k = begin; k < end; ++k) detail::pair_contact(model, constants, p, pairs, out, k, h);
+  }
 }
 
 }  // namespace interphase

@@ -116,6 +116,7 @@ class World {
       set<field::InvInertia>(k, 1.0 / mp.inertia);
     }
     index_of_tag_.push_back(static_cast<std::int32_t>(k));
+    uniform_material_ = k == 0 ? material : (material == uniform_material_ ? uniform_material_ : -1);
     initialised_ = false;
     return static_cast<std::int32_t>(k);
   }
@@ -240,6 +241,12 @@ class World {
     a.expect("materials", std::to_string(materials_.size()));
     a(materials_);
     store_.serialize(a);
+    if constexpr (Archive::reading) {
+      const auto* mat = store_.template data<field::Material>();
+      uniform_material_ = size() > 0 ? mat[0] : -1;
+      for (std::size_t k = 1; k < size(); ++k)
+        if (mat[k] != uniform_material_) uniform_material_ = -1;
+    }
     a(index_of_tag_);
     std::uint64_t walls = walls_.size();
     a(walls);
@@ -551,6 +558,7 @@ class World {
     p.radius = store_.template data<field::Radius>();
     p.inv_mass = store_.template data<field::InvMass>();
     p.material = store_.template data<field::Material>();
+    p.uniform_material = uniform_material_;
     if constexpr (Model::needs_rotation) {
       p.omega = store_.template data<field::Omega>();
       p.inv_inertia = store_.template data<field::InvInertia>();
@@ -945,6 +953,7 @@ class World {
   MassModel mass_model_;
   Store store_;
   std::vector<std::int32_t> index_of_tag_;
+  std::int32_t uniform_material_ = -1;  ///< the material all particles share, or -1
   std::vector<Wall> walls_;
   std::vector<std::array<double, 2>> wall_ref_;
   CellList cells_;

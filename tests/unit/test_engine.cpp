@@ -164,6 +164,20 @@ TEMPLATE_TEST_CASE("The SIMD contact kernel equals the scalar kernel to 1e-13 re
   REQUIRE(touching > 100);
   const double tolerance = std::is_same_v<TestType, double> ? 1e-13 : 1e-6;
   CHECK(worst <= tolerance * scale);
+
+  SECTION("the constants broadcast for one material equal those gathered per pair, to the bit") {
+    PairKernelParticles gathered = w.kernel_particles();
+    REQUIRE(gathered.uniform_material == 0);
+    gathered.uniform_material = -1;
+    std::vector<double> tc(m, 1e-9), rc(m, 1e-12);
+    std::vector<TestType> out_c(4 * m);
+    PairKernelPairs pc{nl.i(), nl.j(), tc.data(), rc.data()};
+    PairKernelResults<TestType> oc{out_c.data(), out_c.data() + m, out_c.data() + 2 * m, out_c.data() + 3 * m};
+    compute_pair_forces(w.model(), w.pair_table(), gathered, pc, oc, 0, m, 1e-8);
+    CHECK(out_c == out_a);
+    CHECK(tc == ta);
+    CHECK(rc == ra);
+  }
 }
 
 TEST_CASE("One and two threads give bit-identical trajectories", "[engine][omp]") {
