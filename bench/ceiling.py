@@ -1,14 +1,15 @@
 #!/usr/bin/python3
 """An upper bound on the contact kernel and the full step, from what one core can do.
 
-The pair kernel (kernels/pair_kernel.hpp, double arithmetic) does per pair, for each bundle:
+The pair kernel (kernels/pair_kernel.hpp, double arithmetic) does per pair, for each bundle,
+on the benchmark packing (one material, so the pair constants are broadcast, not gathered):
 
-  bundle         divisions  square roots  gathers (8-byte loads at particle or material index)
-  full model         8           5        16 particle (x, y, vx, vy, omega, r, 1/m, 1/I of i and j)
-                                          + 2 material + 5 pair constants = 23
-  no rolling         3           4        14 + 2 + 4 = 20
-  frictionless       3           3        12 + 2 + 2 = 16
+  bundle         divisions  square roots  gathers (8-byte loads at particle index)
+  full model         8           5        16 (x, y, vx, vy, omega, r, 1/m, 1/I of i and j)
+  no rolling         3           4        14
+  frictionless       3           3        12
 
+(with several materials add 2 gathers of the materials and 5, 4 or 2 of pair constants)
 (divisions: 1/|d|, R*, m*, and for rolling the masses and inertias from their inverses and
 I_r of Eq. 15; roots: |d|, sqrt(R* d), the dashpots sqrt(m* k_n), sqrt(m* k_t) and the rolling
 one). Everything else is a few dozen multiply-adds, far below these. bench_engine's ceiling/
@@ -31,9 +32,9 @@ import subprocess
 import sys
 
 COUNTS = {  # bundle: (divisions, square roots, gathers) per pair
-    "FullModel": (8, 5, 23),
-    "NoRollingModel": (3, 4, 20),
-    "FrictionlessModel": (3, 3, 16),
+    "FullModel": (8, 5, 16),
+    "NoRollingModel": (3, 4, 14),
+    "FrictionlessModel": (3, 3, 12),
 }
 
 
