@@ -935,7 +935,7 @@ class World {
         fy[k] = keep<Precision>(fy[k] - wfy);
         if constexpr (Model::needs_rotation) {
           double& torque = store_.template data<field::Torque>()[k];
-          torque = keep<Precision>(torque - lever * f.f_t + f.m_roll);
+          torque = keep<Precision>(torque + (-lever * f.f_t + f.m_roll));
         }
         w.fx += wfx;
         w.fy += wfy;
