@@ -13,12 +13,13 @@ struct DoublePrecision {
   static constexpr std::string_view name = "double";
 };
 
-/// Positions, velocities, springs and the sums over contacts in double; the per-pair contact
-/// arithmetic and its results in float, with the two cancellations that need more kept in
-/// double: the position difference x_j - x_i, and the overlap r_i + r_j - |x_j - x_i|, formed
-/// as ((r_i + r_j)^2 - |x_j - x_i|^2) / (r_i + r_j + |x_j - x_i|). A float lane per pair
-/// doubles the SIMD width; the overlap keeps about float's relative precision even when it is
-/// 1e-4 of the radius.
+/// Positions, velocities and the sums over contacts in double; the per-pair contact arithmetic
+/// and its results in float (the springs are stored in double but updated in float, so they
+/// carry float's precision), with the two cancellations that need more kept in double: the
+/// position difference x_j - x_i, and the overlap r_i + r_j - |x_j - x_i|, formed as
+/// ((r_i + r_j)^2 - |x_j - x_i|^2) / (r_i + r_j + |x_j - x_i|). A float lane per pair doubles
+/// the SIMD width; the overlap keeps about float's relative precision even when it is 1e-4 of
+/// the radius.
 struct MixedPrecision {
   using kernel_real = float;
   static constexpr bool float_state = false;
