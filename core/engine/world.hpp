@@ -467,8 +467,9 @@ class World {
   }
 
   /// Throws InstabilityError naming the step and the particle when a position or velocity is
-  /// not finite or an overlap exceeds `max_overlap_fraction` of the smaller radius.
-  void check_health(double max_overlap_fraction = 0.5) const {
+  /// not finite or an overlap exceeds `max_overlap_fraction` of the smaller radius; returns the
+  /// largest overlap over its smaller radius (what max_overlap_ratio() gives) when it passes.
+  double check_health(double max_overlap_fraction = 0.5) const {
     const auto* x = store_.template data<field::X>();
     const auto* y = store_.template data<field::Y>();
     const auto* vx = store_.template data<field::VX>();
@@ -499,6 +500,7 @@ class World {
         << " s: lower time.safety or dt if that is close, else the load crushes the grains (softer than the forces on them)";
       throw InstabilityError(s.str());
     }
+    return worst;
   }
 
   /// A touching contact of the current state, as the diagnostics see it.

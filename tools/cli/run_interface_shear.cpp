@@ -285,8 +285,7 @@ class ShearRun {
   /// contacts' critical step has shrunk so far that dt exceeds `safety` of it by half again.
   void monitor_stiffness() {
     const auto& world = test_->world();
-    check_health();
-    record_.max_overlap_ratio = std::max(record_.max_overlap_ratio, world.max_overlap_ratio());
+    record_.max_overlap_ratio = std::max(record_.max_overlap_ratio, check_health());
     const double now = world.current_mode_steps().critical();
     record_.smallest_critical = std::min(record_.smallest_critical, now);
     if (!record_.stiffness_warned && std::isfinite(now) && world.time_step() > 1.5 * spec_.safety * now) {
@@ -297,12 +296,14 @@ class ShearRun {
     }
   }
 
-  /// The health check; a state that passes is kept as the last good one.
-  void check_health() {
+  /// The health check; a state that passes is kept as the last good one. Returns the largest
+  /// overlap over its smaller radius.
+  double check_health() {
     const auto& world = test_->world();
-    world.check_health(spec_.max_overlap_fraction);
+    const double worst = world.check_health(spec_.max_overlap_fraction);
     last_good_ = io::snapshot_of(world);
     last_good_step_ = world.steps();
+    return worst;
   }
 
   /// `e` with what to look at: the last good state (written now) and the step's margin.
