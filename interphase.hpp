@@ -11,6 +11,7 @@
 #include "core/engine/energy_audit.hpp"
 #include "core/engine/mass_model.hpp"
 #include "core/engine/neighbour_list.hpp"
+#include "core/engine/parallel.hpp"
 #include "core/engine/particle_store.hpp"
 #include "core/engine/precision.hpp"
 #include "core/engine/time_step.hpp"

@@ -10,11 +10,9 @@
 #include <span>
 #include <vector>
 
-namespace interphase {
+#include "parallel.hpp"
 
-/// Below this many particles (or pairs) a loop runs on one thread: forking would cost more
-/// than the work. Results do not depend on it (see World::compute_forces).
-inline constexpr std::size_t parallel_threshold = 4096;
+namespace interphase {
 
 class CellList {
  public:

@@ -13,6 +13,7 @@
 
 #include "aligned_vector.hpp"
 #include "cell_list.hpp"
+#include "parallel.hpp"
 
 namespace interphase {
 
@@ -38,8 +39,7 @@ class NeighbourList {
     {
       const int t = omp_get_thread_num();
       const int nt = omp_get_num_threads();
-      const std::size_t begin = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
-      const std::size_t end = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(nt);
+      const auto [begin, end] = thread_share(n);
       auto& local = scratch_[static_cast<std::size_t>(t)];
       local.clear();
       for (std::size_t a = begin; a < end; ++a) {

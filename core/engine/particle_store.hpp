@@ -29,7 +29,7 @@ INTERPHASE_FIELD(VY, double, "vy");
 INTERPHASE_FIELD(FX, double, "fx");
 INTERPHASE_FIELD(FY, double, "fy");
 INTERPHASE_FIELD(Radius, double, "radius");
-INTERPHASE_FIELD(InvMass, double, "inv_mass");
+INTERPHASE_FIELD(Mass, double, "mass");
 INTERPHASE_FIELD(XRef, double, "x_ref");  ///< position at the last neighbour rebuild
 INTERPHASE_FIELD(YRef, double, "y_ref");
 INTERPHASE_FIELD(Material, std::int32_t, "material");
@@ -39,7 +39,7 @@ INTERPHASE_FIELD(Id, std::int64_t, "id");    ///< the user's id, for input and o
 INTERPHASE_FIELD(Omega, double, "omega");
 INTERPHASE_FIELD(Torque, double, "torque");
 INTERPHASE_FIELD(Rotation, double, "rotation");  ///< accumulated since the start, rad, ccw +
-INTERPHASE_FIELD(InvInertia, double, "inv_inertia");
+INTERPHASE_FIELD(Inertia, double, "inertia");  ///< about the centre, kg m^2
 #undef INTERPHASE_FIELD
 }  // namespace field
 

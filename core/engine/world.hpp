@@ -25,6 +25,7 @@
 #include "cell_list.hpp"
 #include "mass_model.hpp"
 #include "neighbour_list.hpp"
+#include "parallel.hpp"
 #include "particle_store.hpp"
 #include "precision.hpp"
 #include "state_archive.hpp"
@@ -38,8 +39,8 @@ template <class Model>
 using particle_fields_for =
     append_fields_if<Model::needs_rotation,
                      FieldList<field::X, field::Y, field::VX, field::VY, field::FX, field::FY, field::Radius,
-                               field::InvMass, field::XRef, field::YRef, field::Material, field::Tag, field::Id>,
-                     field::Omega, field::Torque, field::Rotation, field::InvInertia>;
+                               field::Mass, field::XRef, field::YRef, field::Material, field::Tag, field::Id>,
+                     field::Omega, field::Torque, field::Rotation, field::Inertia>;
 
 /// Energies of the system, J (for balances and tests).
 struct EnergyReport {
@@ -107,13 +108,13 @@ class World {
     set<field::VX>(k, keep<Precision>(vx));
     set<field::VY>(k, keep<Precision>(vy));
     set<field::Radius>(k, radius);
-    set<field::InvMass>(k, 1.0 / mp.mass);
+    set<field::Mass>(k, mp.mass);
     set<field::Material>(k, material);
     set<field::Tag>(k, static_cast<std::int32_t>(k));
     set<field::Id>(k, id);
     if constexpr (Model::needs_rotation) {
       set<field::Omega>(k, keep<Precision>(omega));
-      set<field::InvInertia>(k, 1.0 / mp.inertia);
+      set<field::Inertia>(k, mp.inertia);
     }
     index_of_tag_.push_back(static_cast<std::int32_t>(k));
     uniform_material_ = k == 0 ? material : (material == uniform_material_ ? uniform_material_ : -1);
@@ -147,15 +148,15 @@ class World {
   void scale_radii(double factor) {
     if (!(factor > 0.0)) throw std::invalid_argument("World::scale_radii: factor must be positive");
     double* r = store_.template data<field::Radius>();
-    double* im = store_.template data<field::InvMass>();
+    double* mass = store_.template data<field::Mass>();
     const auto* mat = store_.template data<field::Material>();
     double grown = 0.0;
     for (std::size_t k = 0; k < size(); ++k) {
       grown = std::max(grown, std::abs(factor - 1.0) * r[k]);
       r[k] *= factor;
       const MassProperties mp = mass_properties(mass_model_, r[k], materials_[static_cast<std::size_t>(mat[k])].density);
-      im[k] = 1.0 / mp.mass;
-      if constexpr (Model::needs_rotation) store_.template data<field::InvInertia>()[k] = 1.0 / mp.inertia;
+      mass[k] = mp.mass;
+      if constexpr (Model::needs_rotation) store_.template data<field::Inertia>()[k] = mp.inertia;
     }
     growth_since_rebuild_ += grown;
   }
@@ -192,8 +193,7 @@ class World {
   /// moved more than half the skin, forces, half kick.
   void step() {
     if (!initialised_) initialise();
-    kick(0.5 * dt_);
-    const double max_drift = drift(dt_);
+    const double max_drift = kick_and_drift(0.5 * dt_, dt_);
     double wall_drift = 0.0;
     for (std::size_t w = 0; w < walls_.size(); ++w) {
       auto& wall = walls_[w];
@@ -202,9 +202,8 @@ class World {
       wall_drift = std::max(wall_drift, std::sqrt(dx * dx + dy * dy));
     }
     if (max_drift + wall_drift + growth_since_rebuild_ > 0.5 * skin_) rebuild(true);
-    compute_forces();
+    compute_forces(0.5 * dt_);
     for (const auto& wall : walls_) wall_work_ -= (wall.fx * wall.vx + wall.fy * wall.vy) * dt_;
-    kick(0.5 * dt_);
     time_ += dt_;
     ++steps_;
   }
@@ -255,6 +254,7 @@ class World {
     a(wall_ref_);
     neighbours_.serialize(a);
     for (auto* v : {&pair_fx_, &pair_fy_, &pair_ti_, &pair_tj_}) a(*v);
+    a(wall_candidate_particles_);
     a(wall_candidate_offsets_);
     a(wall_candidates_);
     a(wall_contacts_);
@@ -315,14 +315,14 @@ class World {
     const auto* y = store_.template data<field::Y>();
     const auto* vx = store_.template data<field::VX>();
     const auto* vy = store_.template data<field::VY>();
-    const auto* im = store_.template data<field::InvMass>();
+    const auto* mass = store_.template data<field::Mass>();
     for (std::size_t k = 0; k < size(); ++k) {
-      const double m = 1.0 / im[k];
+      const double m = mass[k];
       e.kinetic_translation += 0.5 * m * (vx[k] * vx[k] + vy[k] * vy[k]);
       e.gravity_potential -= m * (gravity_[0] * x[k] + gravity_[1] * y[k]);
       if constexpr (Model::needs_rotation) {
         const double w = store_.template data<field::Omega>()[k];
-        e.kinetic_rotation += 0.5 * w * w / store_.template data<field::InvInertia>()[k];
+        e.kinetic_rotation += 0.5 * w * w * store_.template data<field::Inertia>()[k];
       }
     }
     for_each_contact([&](const TouchingContact& c) {
@@ -408,7 +408,7 @@ class World {
     const auto* vx = store_.template data<field::VX>();
     const auto* vy = store_.template data<field::VY>();
     const auto* r = store_.template data<field::Radius>();
-    const auto* im = store_.template data<field::InvMass>();
+    const auto* mass = store_.template data<field::Mass>();
     double speed = 0.0, weight = 0.0, mean_d = 0.0, mmin = std::numeric_limits<double>::infinity();
     double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
     const double g = std::hypot(gravity_[0], gravity_[1]);
@@ -416,9 +416,9 @@ class World {
       double v = std::hypot(vx[k], vy[k]);
       if constexpr (Model::needs_rotation) v += std::abs(store_.template data<field::Omega>()[k]) * r[k];
       speed = std::max(speed, v);
-      weight += g / im[k];
+      weight += g * mass[k];
       mean_d += 2.0 * r[k];
-      mmin = std::min(mmin, 1.0 / im[k]);
+      mmin = std::min(mmin, mass[k]);
       x0 = std::min(x0, x[k] - r[k]);
       x1 = std::max(x1, x[k] + r[k]);
       y0 = std::min(y0, y[k] - r[k]);
@@ -532,7 +532,8 @@ class World {
     const std::int32_t* pj = neighbours_.j();
     for (std::size_t k = 0; k < neighbours_.size(); ++k) {
       const auto i = static_cast<std::size_t>(pi[k]), j = static_cast<std::size_t>(pj[k]);
-      const double overlap = r[i] + r[j] - std::hypot(x[j] - x[i], y[j] - y[i]);
+      const double dx = x[j] - x[i], dy = y[j] - y[i];
+      const double overlap = r[i] + r[j] - std::sqrt(dx * dx + dy * dy);
       if (overlap <= 0.0) continue;
       f(TouchingContact{table_(static_cast<std::size_t>(mat[i]), static_cast<std::size_t>(mat[j])), overlap,
                         r[i] * r[j] / (r[i] + r[j]), std::min(r[i], r[j]),
@@ -558,15 +559,15 @@ class World {
     p.vx = store_.template data<field::VX>();
     p.vy = store_.template data<field::VY>();
     p.radius = store_.template data<field::Radius>();
-    p.inv_mass = store_.template data<field::InvMass>();
+    p.mass = store_.template data<field::Mass>();
     p.material = store_.template data<field::Material>();
     p.uniform_material = uniform_material_;
     if constexpr (Model::needs_rotation) {
       p.omega = store_.template data<field::Omega>();
-      p.inv_inertia = store_.template data<field::InvInertia>();
+      p.inertia = store_.template data<field::Inertia>();
     } else {
       p.omega = nullptr;
-      p.inv_inertia = nullptr;
+      p.inertia = nullptr;
     }
     return p;
   }
@@ -621,8 +622,8 @@ class World {
 
   [[nodiscard]] ContactBody body_of(std::size_t k, double lever) const {
     ContactBody b;
-    b.inv_mass = store_.template data<field::InvMass>()[k];
-    if constexpr (Model::needs_rotation) b.inv_inertia = store_.template data<field::InvInertia>()[k];
+    b.inv_mass = 1.0 / store_.template data<field::Mass>()[k];
+    if constexpr (Model::needs_rotation) b.inv_inertia = 1.0 / store_.template data<field::Inertia>()[k];
     b.lever = lever;
     return b;
   }
@@ -649,50 +650,42 @@ class World {
 
   // ---- integration ---------------------------------------------------------------------------
 
-  void kick(double h) {
+  /// The first half of a velocity-Verlet step in one pass over the particles: half kick
+  /// (v += h F / m, omega += h T / I) and drift by `dt` (x += dt v, rotation += dt omega).
+  /// Returns the largest distance any particle now lies from where it was at the last
+  /// neighbour rebuild. (The second half kick is done where the forces are summed.)
+  double kick_and_drift(double h, double dt) {
     const std::size_t n = size();
+    double* x = store_.template data<field::X>();
+    double* y = store_.template data<field::Y>();
     double* vx = store_.template data<field::VX>();
     double* vy = store_.template data<field::VY>();
     const double* fx = store_.template data<field::FX>();
     const double* fy = store_.template data<field::FY>();
-    const double* im = store_.template data<field::InvMass>();
-#pragma omp parallel for simd schedule(static) if (n >= parallel_threshold)
-    for (std::size_t k = 0; k < n; ++k) {
-      vx[k] = keep<Precision>(vx[k] + h * fx[k] * im[k]);
-      vy[k] = keep<Precision>(vy[k] + h * fy[k] * im[k]);
-    }
-    if constexpr (Model::needs_rotation) {
-      double* w = store_.template data<field::Omega>();
-      const double* t = store_.template data<field::Torque>();
-      const double* ii = store_.template data<field::InvInertia>();
-#pragma omp parallel for simd schedule(static) if (n >= parallel_threshold)
-      for (std::size_t k = 0; k < n; ++k) w[k] = keep<Precision>(w[k] + h * t[k] * ii[k]);
-    }
-  }
-
-  /// Moves particles by dt v (and their accumulated rotation by dt omega); returns the largest
-  /// distance any particle now lies from where it was at the last neighbour rebuild.
-  double drift(double h) {
-    const std::size_t n = size();
-    double* x = store_.template data<field::X>();
-    double* y = store_.template data<field::Y>();
-    const double* vx = store_.template data<field::VX>();
-    const double* vy = store_.template data<field::VY>();
+    const double* mass = store_.template data<field::Mass>();
     const double* xr = store_.template data<field::XRef>();
     const double* yr = store_.template data<field::YRef>();
     double worst = 0.0;
 #pragma omp parallel for simd schedule(static) reduction(max : worst) if (n >= parallel_threshold)
     for (std::size_t k = 0; k < n; ++k) {
-      x[k] = keep<Precision>(x[k] + h * vx[k]);
-      y[k] = keep<Precision>(y[k] + h * vy[k]);
+      const double inv_m = 1.0 / mass[k];
+      vx[k] = keep<Precision>(vx[k] + h * fx[k] * inv_m);
+      vy[k] = keep<Precision>(vy[k] + h * fy[k] * inv_m);
+      x[k] = keep<Precision>(x[k] + dt * vx[k]);
+      y[k] = keep<Precision>(y[k] + dt * vy[k]);
       const double dx = x[k] - xr[k], dy = y[k] - yr[k];
       worst = std::max(worst, dx * dx + dy * dy);
     }
     if constexpr (Model::needs_rotation) {
+      double* w = store_.template data<field::Omega>();
       double* rot = store_.template data<field::Rotation>();
-      const double* w = store_.template data<field::Omega>();
+      const double* t = store_.template data<field::Torque>();
+      const double* inertia = store_.template data<field::Inertia>();
 #pragma omp parallel for simd schedule(static) if (n >= parallel_threshold)
-      for (std::size_t k = 0; k < n; ++k) rot[k] = keep<Precision>(rot[k] + h * w[k]);
+      for (std::size_t k = 0; k < n; ++k) {
+        w[k] = keep<Precision>(w[k] + h * t[k] / inertia[k]);
+        rot[k] = keep<Precision>(rot[k] + dt * w[k]);
+      }
     }
     return std::sqrt(worst);
   }
@@ -743,7 +736,8 @@ class World {
   /// For every particle, the wall segments within r + skin of it, found through the cells.
   void build_wall_candidates(double r_max) {
     const std::size_t n = size();
-    wall_candidate_offsets_.assign(n + 1, 0);
+    wall_candidate_particles_.clear();
+    wall_candidate_offsets_.assign(1, 0);
     wall_candidates_.clear();
     if (walls_.empty() || n == 0) return;
     // Bin segments into the cells their bounding box (grown by r_max + skin) covers.
@@ -778,6 +772,7 @@ class World {
     const double* r = store_.template data<field::Radius>();
     for (std::size_t k = 0; k < n; ++k) {
       const auto c = static_cast<std::size_t>(cells_.cell_of(k));
+      const std::size_t before = wall_candidates_.size();
       for (std::int32_t q = seg_count[c]; q < seg_count[c + 1]; ++q) {
         const SegmentRef& ref = by_cell[static_cast<std::size_t>(q)];
         const Wall& wall = walls_[static_cast<std::size_t>(ref.wall)];
@@ -787,14 +782,50 @@ class World {
         const double reach = r[k] + skin_;
         if ((px - x[k]) * (px - x[k]) + (py - y[k]) * (py - y[k]) < reach * reach) wall_candidates_.push_back({ref.wall, ref.segment});
       }
-      wall_candidate_offsets_[k + 1] = static_cast<std::int32_t>(wall_candidates_.size());
+      if (wall_candidates_.size() == before) continue;
+      wall_candidate_particles_.push_back(static_cast<std::int32_t>(k));
+      wall_candidate_offsets_.push_back(static_cast<std::int32_t>(wall_candidates_.size()));
     }
   }
 
   // ---- forces ------------------------------------------------------------------------------
 
-  void compute_forces() {
-    const std::size_t n = size();
+  /// Orders wall contacts (and a tag looked up among them) by their particle's current index.
+  struct TagOrder {
+    const std::int32_t* index_of_tag;
+    bool operator()(const WallContact& c, std::int32_t tag) const noexcept {
+      return index_of_tag[c.tag] < index_of_tag[tag];
+    }
+    bool operator()(std::int32_t tag, const WallContact& c) const noexcept {
+      return index_of_tag[tag] < index_of_tag[c.tag];
+    }
+  };
+
+  /// A wall's pull on one particle in one contact: what the particle's sum needs (the force
+  /// on the wall, which the particle receives with the opposite sign, and the torque on the
+  /// particle) and the moment about the wall's centroid for the wall's own sum.
+  struct ParticleWallForce {
+    std::int32_t particle;  ///< index
+    double fx, fy;          ///< force on the wall, N
+    double torque;          ///< torque on the particle, N m
+    double wall_torque;     ///< moment of the force on the wall about its centroid, N m
+  };
+  struct FoundContact {
+    std::int32_t wall, feature;
+    SegmentContact g;
+  };
+  /// What one thread collects of the wall contacts.
+  struct WallScratch {
+    std::vector<WallContact> contacts;
+    std::vector<ParticleWallForce> forces;  ///< one per contact
+    std::vector<FoundContact> found;
+  };
+  /// Fewer particles near walls than this are handled on one thread.
+  static constexpr std::size_t wall_parallel_threshold = 256;
+
+  /// Forces and torques of the current state on every particle. With `kick` > 0 the same pass
+  /// over the particles also gives them the half kick v += kick F / m that ends a step.
+  void compute_forces(double kick = 0.0) {
     const std::size_t m = neighbours_.size();
     const PairKernelParticles kp = kernel_particles();
     PairKernelPairs pairs{neighbours_.i(), neighbours_.j(), nullptr, nullptr};
@@ -812,34 +843,72 @@ class World {
 #pragma omp parallel for schedule(static) if (m >= parallel_threshold)
     for (std::size_t b = 0; b < blocks; ++b)
       compute_pair_forces(model_, table_, kp, pairs, out, b * block, std::min(m, (b + 1) * block), dt_);
+    compute_wall_forces();
+    sum_forces(kick);
+  }
 
-    // Gather onto particles in a fixed order: no atomics, no dependence on scheduling.
+  /// Sums the per-pair results and the wall forces onto the particles, in a fixed order (a
+  /// particle's own pairs, the pairs it is the second of, its wall contacts): no atomics and
+  /// no dependence on the number of threads. Adds gravity; kicks if `kick` > 0.
+  void sum_forces(double kick) {
+    const std::size_t n = size();
     double* fx = store_.template data<field::FX>();
     double* fy = store_.template data<field::FY>();
-    const double* im = store_.template data<field::InvMass>();
+    double* vx = store_.template data<field::VX>();
+    double* vy = store_.template data<field::VY>();
+    const double* mass = store_.template data<field::Mass>();
     const double gx = gravity_[0], gy = gravity_[1];
-#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
-    for (std::size_t a = 0; a < n; ++a) {
-      double sx = 0.0, sy = 0.0, st = 0.0;
-      for (std::int32_t k = neighbours_.own_begin(a); k < neighbours_.own_begin(a + 1); ++k) {
-        sx -= pair_fx_[static_cast<std::size_t>(k)];
-        sy -= pair_fy_[static_cast<std::size_t>(k)];
-        if constexpr (Model::needs_rotation) st += pair_ti_[static_cast<std::size_t>(k)];
+    const std::span<const ParticleWallForce> wall_forces = wall_forces_;
+#pragma omp parallel if (n >= parallel_threshold)
+    {
+      const auto [begin, end] = thread_share(n);
+      auto q = static_cast<std::size_t>(
+          std::lower_bound(wall_forces.begin(), wall_forces.end(), begin,
+                           [](const ParticleWallForce& f, std::size_t a) { return static_cast<std::size_t>(f.particle) < a; }) -
+          wall_forces.begin());
+      for (std::size_t a = begin; a < end; ++a) {
+        double sx = 0.0, sy = 0.0, st = 0.0;
+        for (std::int32_t k = neighbours_.own_begin(a); k < neighbours_.own_begin(a + 1); ++k) {
+          sx -= pair_fx_[static_cast<std::size_t>(k)];
+          sy -= pair_fy_[static_cast<std::size_t>(k)];
+          if constexpr (Model::needs_rotation) st += pair_ti_[static_cast<std::size_t>(k)];
+        }
+        for (const std::int32_t k : neighbours_.reverse(a)) {
+          sx += pair_fx_[static_cast<std::size_t>(k)];
+          sy += pair_fy_[static_cast<std::size_t>(k)];
+          if constexpr (Model::needs_rotation) st += pair_tj_[static_cast<std::size_t>(k)];
+        }
+        double fxa = keep<Precision>(sx + gx * mass[a]);
+        double fya = keep<Precision>(sy + gy * mass[a]);
+        double ta = keep<Precision>(st);
+        for (; q < wall_forces.size() && static_cast<std::size_t>(wall_forces[q].particle) == a; ++q) {
+          fxa = keep<Precision>(fxa - wall_forces[q].fx);
+          fya = keep<Precision>(fya - wall_forces[q].fy);
+          ta = keep<Precision>(ta + wall_forces[q].torque);
+        }
+        fx[a] = fxa;
+        fy[a] = fya;
+        if (kick > 0.0) {
+          const double inv_m = 1.0 / mass[a];
+          vx[a] = keep<Precision>(vx[a] + kick * fxa * inv_m);
+          vy[a] = keep<Precision>(vy[a] + kick * fya * inv_m);
+        }
+        if constexpr (Model::needs_rotation) {
+          store_.template data<field::Torque>()[a] = ta;
+          if (kick > 0.0) {
+            double& w = store_.template data<field::Omega>()[a];
+            w = keep<Precision>(w + kick * ta / store_.template data<field::Inertia>()[a]);
+          }
+        }
       }
-      for (const std::int32_t k : neighbours_.reverse(a)) {
-        sx += pair_fx_[static_cast<std::size_t>(k)];
-        sy += pair_fy_[static_cast<std::size_t>(k)];
-        if constexpr (Model::needs_rotation) st += pair_tj_[static_cast<std::size_t>(k)];
-      }
-      fx[a] = keep<Precision>(sx + gx / im[a]);
-      fy[a] = keep<Precision>(sy + gy / im[a]);
-      if constexpr (Model::needs_rotation) store_.template data<field::Torque>()[a] = keep<Precision>(st);
     }
-    compute_wall_forces();
   }
 
   /// Particle-wall contacts: features found among each particle's candidate segments, springs
   /// carried from the previous step (or from the neighbouring feature the particle slid off).
+  /// The particles near walls are shared among the threads; their contacts and forces are
+  /// then joined in particle order, and the walls' sums taken in that order, so the result
+  /// does not depend on the number of threads.
   void compute_wall_forces() {
     for (auto& w : walls_) {
       w.fx = w.fy = w.torque = 0.0;
@@ -848,106 +917,131 @@ class World {
     }
     previous_wall_contacts_.swap(wall_contacts_);
     wall_contacts_.clear();
+    wall_forces_.clear();
     if (walls_.empty()) return;
-    std::sort(previous_wall_contacts_.begin(), previous_wall_contacts_.end(),
-              [](const WallContact& a, const WallContact& b) { return a.tag < b.tag; });
+    // The previous contacts in the order of their particles' current indices: the order they
+    // were made in, unless the particles were reordered since.
+    const auto by_index = [this](const WallContact& a, const WallContact& b) {
+      return index_of_tag(a.tag) < index_of_tag(b.tag);
+    };
+    if (!std::is_sorted(previous_wall_contacts_.begin(), previous_wall_contacts_.end(), by_index))
+      std::stable_sort(previous_wall_contacts_.begin(), previous_wall_contacts_.end(), by_index);
     claimed_.assign(previous_wall_contacts_.size(), 0);
+    centroids_.resize(walls_.size());
+    for (std::size_t w = 0; w < walls_.size(); ++w) centroids_[w] = {walls_[w].centroid_x(), walls_[w].centroid_y()};
 
+    const std::size_t near = wall_candidate_particles_.size();
+    const int threads = std::max(1, omp_get_max_threads());
+    if (static_cast<int>(wall_scratch_.size()) < threads) wall_scratch_.resize(static_cast<std::size_t>(threads));
+    int used = 1;
+#pragma omp parallel num_threads(threads) if (near >= wall_parallel_threshold)
+    {
+#pragma omp single
+      used = omp_get_num_threads();
+      WallScratch& local = wall_scratch_[static_cast<std::size_t>(omp_get_thread_num())];
+      local.contacts.clear();
+      local.forces.clear();
+      const auto [begin, end] = thread_share(near);
+      for (std::size_t q = begin; q < end; ++q) wall_contacts_of(q, local);
+    }
+    // Join in thread order (= particle order) and sum onto the walls in that order.
+    for (int t = 0; t < used; ++t) {
+      const WallScratch& local = wall_scratch_[static_cast<std::size_t>(t)];
+      wall_contacts_.insert(wall_contacts_.end(), local.contacts.begin(), local.contacts.end());
+      for (std::size_t q = 0; q < local.forces.size(); ++q) {
+        const ParticleWallForce& f = local.forces[q];
+        const WallContact& c = local.contacts[q];
+        Wall& w = walls_[static_cast<std::size_t>(c.wall)];
+        const std::size_t seg = owner_segment(w, c.feature);
+        w.fx += f.fx;
+        w.fy += f.fy;
+        w.segment_fx[seg] += f.fx;
+        w.segment_fy[seg] += f.fy;
+        w.torque += f.wall_torque;
+      }
+      wall_forces_.insert(wall_forces_.end(), local.forces.begin(), local.forces.end());
+    }
+  }
+
+  /// The wall contacts of the q-th particle near a wall, with their springs and forces,
+  /// appended to `local`.
+  void wall_contacts_of(std::size_t q, WallScratch& local) {
+    const auto k = static_cast<std::size_t>(wall_candidate_particles_[q]);
     const double* x = store_.template data<field::X>();
     const double* y = store_.template data<field::Y>();
     const double* vx = store_.template data<field::VX>();
     const double* vy = store_.template data<field::VY>();
     const double* r = store_.template data<field::Radius>();
-    const double* im = store_.template data<field::InvMass>();
+    const double* mass = store_.template data<field::Mass>();
     const auto* mat = store_.template data<field::Material>();
     const auto* tag = store_.template data<field::Tag>();
-    double* fx = store_.template data<field::FX>();
-    double* fy = store_.template data<field::FY>();
-
-    auto& found = found_scratch_;
-    centroids_.resize(walls_.size());
-    for (std::size_t w = 0; w < walls_.size(); ++w) centroids_[w] = {walls_[w].centroid_x(), walls_[w].centroid_y()};
-    const std::size_t n = size();
-    for (std::size_t k = 0; k < n; ++k) {
-      const std::int32_t c0 = wall_candidate_offsets_[k], c1 = wall_candidate_offsets_[k + 1];
-      if (c0 == c1) continue;
-      found.clear();
-      for (std::int32_t q = c0; q < c1; ++q) {
-        const auto [wi, s] = wall_candidates_[static_cast<std::size_t>(q)];
-        const Wall& w = walls_[static_cast<std::size_t>(wi)];
-        SegmentContact g;
-        const std::int32_t f = polyline_segment_contact(w.x.data(), w.y.data(), w.points(), static_cast<std::size_t>(s), x[k],
-                                                        y[k], r[k], g);
-        if (f >= 0) found.push_back({wi, f, g});
-      }
-      if (found.empty()) continue;
-      // Springs: the same feature first, then a neighbouring feature of the same wall.
-      const auto range = std::equal_range(previous_wall_contacts_.begin(), previous_wall_contacts_.end(),
-                                          WallContact{tag[k], 0, 0, 0.0, 0.0},
-                                          [](const WallContact& a, const WallContact& b) { return a.tag < b.tag; });
-      const std::size_t first = static_cast<std::size_t>(range.first - previous_wall_contacts_.begin());
-      const std::size_t last = static_cast<std::size_t>(range.second - previous_wall_contacts_.begin());
-      const std::size_t base = wall_contacts_.size();
-      for (const auto& fnd : found) wall_contacts_.push_back({tag[k], fnd.wall, fnd.feature, 0.0, 0.0});
-      for (int pass = 0; pass < 2; ++pass) {
-        for (std::size_t q = 0; q < found.size(); ++q) {
-          WallContact& c = wall_contacts_[base + q];
-          if (pass == 1 && (c.spring_t != 0.0 || c.spring_r != 0.0)) continue;
-          for (std::size_t o = first; o < last; ++o) {
-            const WallContact& old = previous_wall_contacts_[o];
-            if (claimed_[o] || old.wall != c.wall) continue;
-            const bool match = pass == 0 ? old.feature == c.feature : std::abs(old.feature - c.feature) == 1;
-            if (!match) continue;
-            c.spring_t = old.spring_t;
-            c.spring_r = old.spring_r;
-            claimed_[o] = 1;
-            break;
-          }
+    auto& found = local.found;
+    found.clear();
+    for (std::int32_t c = wall_candidate_offsets_[q]; c < wall_candidate_offsets_[q + 1]; ++c) {
+      const auto [wi, s] = wall_candidates_[static_cast<std::size_t>(c)];
+      const Wall& w = walls_[static_cast<std::size_t>(wi)];
+      SegmentContact g;
+      const std::int32_t f =
+          polyline_segment_contact(w.x.data(), w.y.data(), w.points(), static_cast<std::size_t>(s), x[k], y[k], r[k], g);
+      if (f >= 0) found.push_back({wi, f, g});
+    }
+    if (found.empty()) return;
+    // Springs: the same feature first, then a neighbouring feature of the same wall.
+    const auto range = std::equal_range(previous_wall_contacts_.begin(), previous_wall_contacts_.end(), tag[k],
+                                        TagOrder{index_of_tag_.data()});
+    const std::size_t first = static_cast<std::size_t>(range.first - previous_wall_contacts_.begin());
+    const std::size_t last = static_cast<std::size_t>(range.second - previous_wall_contacts_.begin());
+    const std::size_t base = local.contacts.size();
+    for (const auto& fnd : found) local.contacts.push_back({tag[k], fnd.wall, fnd.feature, 0.0, 0.0});
+    for (int pass = 0; pass < 2; ++pass) {
+      for (std::size_t f = 0; f < found.size(); ++f) {
+        WallContact& c = local.contacts[base + f];
+        if (pass == 1 && (c.spring_t != 0.0 || c.spring_r != 0.0)) continue;
+        for (std::size_t o = first; o < last; ++o) {
+          const WallContact& old = previous_wall_contacts_[o];
+          if (claimed_[o] || old.wall != c.wall) continue;
+          const bool match = pass == 0 ? old.feature == c.feature : std::abs(old.feature - c.feature) == 1;
+          if (!match) continue;
+          c.spring_t = old.spring_t;
+          c.spring_r = old.spring_r;
+          claimed_[o] = 1;
+          break;
         }
-      }
-      for (std::size_t q = 0; q < found.size(); ++q) {
-        WallContact& c = wall_contacts_[base + q];
-        Wall& w = walls_[static_cast<std::size_t>(c.wall)];
-        const SegmentContact& g = found[q].g;
-        const std::size_t seg = owner_segment(w, c.feature);
-        const PairParams& p = table_(static_cast<std::size_t>(mat[k]), static_cast<std::size_t>(w.segment_material[seg]));
-        const double lever = r[k] - g.overlap;
-        ContactKinematics<double> kin;
-        kin.overlap = g.overlap;
-        kin.r_eff = r[k];
-        kin.sqrt_rd = std::sqrt(r[k] * g.overlap);
-        kin.m_eff = 1.0 / im[k];
-        const double dvx = w.vx - vx[k], dvy = w.vy - vy[k];
-        kin.v_n = dvx * g.nx + dvy * g.ny;
-        kin.v_t = -dvx * g.ny + dvy * g.nx;
-        kin.omega_rel = 0.0;
-        kin.i_roll = 0.0;
-        if constexpr (Model::needs_rotation) {
-          const double wk = store_.template data<field::Omega>()[k];
-          kin.v_t -= wk * lever;
-          kin.omega_rel = wk;
-          if constexpr (Model::has_rolling)
-            kin.i_roll = 1.0 / store_.template data<field::InvInertia>()[k] + kin.m_eff * lever * lever;
-        }
-        const ContactForce<double> f = model_.evaluate(p, kin, true, dt_, c.spring_t, c.spring_r);
-        // Force on the wall (j); the particle receives the opposite.
-        const double wfx = f.f_n * g.nx - f.f_t * g.ny;
-        const double wfy = f.f_n * g.ny + f.f_t * g.nx;
-        fx[k] = keep<Precision>(fx[k] - wfx);
-        fy[k] = keep<Precision>(fy[k] - wfy);
-        if constexpr (Model::needs_rotation) {
-          double& torque = store_.template data<field::Torque>()[k];
-          torque = keep<Precision>(torque + (-lever * f.f_t + f.m_roll));
-        }
-        w.fx += wfx;
-        w.fy += wfy;
-        w.segment_fx[seg] += wfx;
-        w.segment_fy[seg] += wfy;
-        const auto& centre = centroids_[static_cast<std::size_t>(c.wall)];
-        w.torque += (g.px - centre[0]) * wfy - (g.py - centre[1]) * wfx;
       }
     }
+    for (std::size_t f = 0; f < found.size(); ++f) {
+      WallContact& c = local.contacts[base + f];
+      const Wall& w = walls_[static_cast<std::size_t>(c.wall)];
+      const SegmentContact& g = found[f].g;
+      const std::size_t seg = owner_segment(w, c.feature);
+      const PairParams& p = table_(static_cast<std::size_t>(mat[k]), static_cast<std::size_t>(w.segment_material[seg]));
+      const double lever = r[k] - g.overlap;
+      ContactKinematics<double> kin;
+      kin.overlap = g.overlap;
+      kin.r_eff = r[k];
+      kin.sqrt_rd = std::sqrt(r[k] * g.overlap);
+      kin.m_eff = mass[k];
+      const double dvx = w.vx - vx[k], dvy = w.vy - vy[k];
+      kin.v_n = dvx * g.nx + dvy * g.ny;
+      kin.v_t = -dvx * g.ny + dvy * g.nx;
+      kin.omega_rel = 0.0;
+      kin.i_roll = 0.0;
+      if constexpr (Model::needs_rotation) {
+        const double wk = store_.template data<field::Omega>()[k];
+        kin.v_t -= wk * lever;
+        kin.omega_rel = wk;
+        if constexpr (Model::has_rolling) kin.i_roll = store_.template data<field::Inertia>()[k] + kin.m_eff * lever * lever;
+      }
+      const ContactForce<double> force = model_.evaluate(p, kin, true, dt_, c.spring_t, c.spring_r);
+      // Force on the wall (j); the particle receives the opposite.
+      const double wfx = force.f_n * g.nx - force.f_t * g.ny;
+      const double wfy = force.f_n * g.ny + force.f_t * g.nx;
+      const auto& centre = centroids_[static_cast<std::size_t>(c.wall)];
+      local.forces.push_back({static_cast<std::int32_t>(k), wfx, wfy, -lever * force.f_t + force.m_roll,
+                              (g.px - centre[0]) * wfy - (g.py - centre[1]) * wfx});
+    }
   }
+
 
   Model model_;
   std::vector<ElasticMaterial> materials_;
@@ -961,15 +1055,15 @@ class World {
   CellList cells_;
   NeighbourList neighbours_;
   AlignedVector<kernel_real> pair_fx_, pair_fy_, pair_ti_, pair_tj_;  ///< per-pair results
+  /// The particles within reach of a wall segment (indices, ascending), and for the q-th of
+  /// them its candidate segments (wall, segment) [offsets[q], offsets[q + 1]).
+  std::vector<std::int32_t> wall_candidate_particles_;
   std::vector<std::int32_t> wall_candidate_offsets_;
   std::vector<std::array<std::int32_t, 2>> wall_candidates_;
   std::vector<WallContact> wall_contacts_, previous_wall_contacts_;
-  std::vector<char> claimed_;
-  struct FoundContact {
-    std::int32_t wall, feature;
-    SegmentContact g;
-  };
-  std::vector<FoundContact> found_scratch_;
+  std::vector<ParticleWallForce> wall_forces_;  ///< one per wall contact, in particle order
+  std::vector<char> claimed_;                    ///< previous contacts whose springs were taken
+  std::vector<WallScratch> wall_scratch_;        ///< one per thread
   std::vector<std::array<double, 2>> centroids_;
   std::array<double, 2> gravity_{0.0, 0.0};
   double dt_ = 1e-6;
