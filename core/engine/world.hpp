@@ -175,7 +175,8 @@ class World {
     skin_ = skin;
     initialised_ = false;
   }
-  /// Reorder particles by cell every `rebuilds` neighbour rebuilds (0: never).
+  /// Reorder particles by cell when the lists are first built and every `rebuilds` neighbour
+  /// rebuilds after (0: never).
   void set_reorder_every(int rebuilds) noexcept { reorder_every_ = std::max(0, rebuilds); }
 
   /// Builds the neighbour lists and the forces of the initial state. step() calls it if needed.
@@ -702,7 +703,9 @@ class World {
     auto y = store_.template get<field::Y>();
     cells_.build(x, y, cell);
     if (count) ++stats_.neighbour_rebuilds;
-    if (reorder_every_ > 0 && count && stats_.neighbour_rebuilds % reorder_every_ == 0) {
+    // Reordered on the first build too: particles read from a file in any order would
+    // otherwise keep it until the reorder_every-th rebuild, with scattered gathers.
+    if (reorder_every_ > 0 && (!count || stats_.neighbour_rebuilds % reorder_every_ == 0)) {
       store_.permute(cells_.order());
       const auto* tag = store_.template data<field::Tag>();
       for (std::size_t k = 0; k < n; ++k) index_of_tag_[static_cast<std::size_t>(tag[k])] = static_cast<std::int32_t>(k);
