@@ -9,7 +9,7 @@
 #include "core/engine/aligned_vector.hpp"
 #include "core/engine/cell_list.hpp"
 #include "core/engine/energy_audit.hpp"
-#include "core/engine/mass_model.hpp"
+#include "kernels/mass_model.hpp"
 #include "core/engine/neighbour_list.hpp"
 #include "core/engine/parallel.hpp"
 #include "core/engine/particle_store.hpp"

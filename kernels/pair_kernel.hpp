@@ -8,14 +8,16 @@
 #include <type_traits>
 
 #include "contact_model.hpp"
+#include "mass_model.hpp"
 #include "pair_params.hpp"
 #include "simd.hpp"
 
 namespace interphase {
 
 /// Read-only particle arrays the kernel gathers from (structure of arrays, indexed by particle).
-/// `omega` and `inertia` may be null when the model has no rotation. Masses and moments of
-/// inertia rather than their inverses: the pair's effective mass and rolling inertia then
+/// `omega` may be null when the model has no rotation. Masses and moments of inertia follow
+/// from the radii (mass_model.hpp) rather than being gathered (four loads fewer a pair), and
+/// are formed as such, not as inverses: the pair's effective mass and rolling inertia then
 /// take two divisions instead of six (8 % more pairs per second, full model).
 struct PairKernelParticles {
   const double* x;
@@ -24,9 +26,11 @@ struct PairKernelParticles {
   const double* vy;
   const double* omega;
   const double* radius;
-  const double* mass;
-  const double* inertia;
   const std::int32_t* material;
+  /// Per material, c in m = c r^2 (w r + 1 - w), w = `mass_cubic_weight` (mass_model.hpp).
+  const double* mass_coefficient;
+  double mass_cubic_weight = 1.0;
+  double inertia_factor = 0.4;  ///< f in I = f m r^2
   /// The material of every particle when they all share one (the pair constants are then the
   /// same for every pair and are broadcast instead of gathered: 7 fewer loads per pair), or -1.
   std::int32_t uniform_material = -1;
@@ -87,7 +91,9 @@ INTERPHASE_ALWAYS_INLINE inline void pair_contact(const Model& model, const Cons
   c.overlap = overlap;
   c.r_eff = ri * rj / (ri + rj);
   c.sqrt_rd = std::sqrt(c.r_eff * overlap);
-  const T mi = T(p.mass[i]), mj = T(p.mass[j]);
+  const T cubic = T(p.mass_cubic_weight);
+  const T mi = mass_from(T(constants.mass_coefficient(p, i)), ri, cubic);
+  const T mj = mass_from(T(constants.mass_coefficient(p, j)), rj, cubic);
   c.m_eff = mi * mj / (mi + mj);
   const T dvx = T(p.vx[j] - p.vx[i]);
   const T dvy = T(p.vy[j] - p.vy[i]);
@@ -103,8 +109,9 @@ INTERPHASE_ALWAYS_INLINE inline void pair_contact(const Model& model, const Cons
     c.omega_rel = wi - wj;
     if constexpr (Model::has_rolling) {
       // I_r = 1 / (1/(I_i + m_i a_i^2) + 1/(I_j + m_j a_j^2))  (Ai et al. 2011, Eq. 15)
-      const T ii = T(p.inertia[i]) + mi * ai * ai;
-      const T ij = T(p.inertia[j]) + mj * aj * aj;
+      const T f = T(p.inertia_factor);
+      const T ii = mi * (f * ri * ri + ai * ai);
+      const T ij = mj * (f * rj * rj + aj * aj);
       c.i_roll = ii * ij / (ii + ij);
     }
   }
@@ -130,6 +137,9 @@ struct GatheredConstants {
   INTERPHASE_ALWAYS_INLINE PairParams operator()(const PairKernelParticles& p, std::int32_t i, std::int32_t j) const noexcept {
     return table(static_cast<std::size_t>(p.material[i]) * table.materials + static_cast<std::size_t>(p.material[j]));
   }
+  INTERPHASE_ALWAYS_INLINE double mass_coefficient(const PairKernelParticles& p, std::int32_t i) const noexcept {
+    return p.mass_coefficient[p.material[i]];
+  }
 };
 
 /// The constants every pair shares when all particles are of one material.
@@ -138,6 +148,10 @@ struct UniformConstants {
   INTERPHASE_ALWAYS_INLINE PairParams operator()(const PairKernelParticles&, std::int32_t, std::int32_t) const noexcept {
     // Member by member: a whole-struct copy inside the loop stops GCC from vectorising it.
     return {params.e_star, params.g_star, params.hertz, params.kn_factor, params.kt_factor, params.sliding, params.rolling};
+  }
+  double mass_coefficient_of_all;
+  INTERPHASE_ALWAYS_INLINE double mass_coefficient(const PairKernelParticles&, std::int32_t) const noexcept {
+    return mass_coefficient_of_all;
   }
 };
 
@@ -158,7 +172,7 @@ void compute_pair_forces(const Model& model, const PairTable& table, const PairK
   // alias the outputs as far as GCC knows, and the full model's loop stayed scalar.
   if (pc.uniform_material >= 0) {
     const auto m = static_cast<std::size_t>(pc.uniform_material);
-    const detail::UniformConstants constants{table(m, m)};
+    const detail::UniformConstants constants{table(m, m), pc.mass_coefficient[m]};
     INTERPHASE_SIMD_LOOP
     for (std::size_t k = begin; k < end; ++k) detail::pair_contact(model, constants, pc, qc, oc, k, h);
   } else {
@@ -177,7 +191,7 @@ INTERPHASE_NO_VECTORIZE void compute_pair_forces_scalar(const Model& model, cons
   const T h = T(dt);
   if (p.uniform_material >= 0) {
     const auto m = static_cast<std::size_t>(p.uniform_material);
-    const detail::UniformConstants constants{table(m, m)};
+    const detail::UniformConstants constants{table(m, m), p.mass_coefficient[m]};
     INTERPHASE_SCALAR_LOOP
     for (std::size_t k = begin; k < end; ++k) detail::pair_contact(model, constants, p, pairs, out, k, h);
   } else {

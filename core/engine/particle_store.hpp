@@ -29,9 +29,8 @@ INTERPHASE_FIELD(VY, double, "vy");
 INTERPHASE_FIELD(FX, double, "fx");
 INTERPHASE_FIELD(FY, double, "fy");
 INTERPHASE_FIELD(Radius, double, "radius");
-INTERPHASE_FIELD(Mass, double, "mass");
-INTERPHASE_FIELD(XRef, double, "x_ref");  ///< position at the last neighbour rebuild
-INTERPHASE_FIELD(YRef, double, "y_ref");
+INTERPHASE_FIELD(XRef, float, "x_ref");  ///< position at the last neighbour rebuild (see World::rebuild)
+INTERPHASE_FIELD(YRef, float, "y_ref");
 INTERPHASE_FIELD(Material, std::int32_t, "material");
 INTERPHASE_FIELD(Tag, std::int32_t, "tag");  ///< dense, stable index 0..N-1 given at creation
 INTERPHASE_FIELD(Id, std::int64_t, "id");    ///< the user's id, for input and output
@@ -39,7 +38,6 @@ INTERPHASE_FIELD(Id, std::int64_t, "id");    ///< the user's id, for input and o
 INTERPHASE_FIELD(Omega, double, "omega");
 INTERPHASE_FIELD(Torque, double, "torque");
 INTERPHASE_FIELD(Rotation, double, "rotation");  ///< accumulated since the start, rad, ccw +
-INTERPHASE_FIELD(Inertia, double, "inertia");  ///< about the centre, kg m^2
 #undef INTERPHASE_FIELD
 }  // namespace field
 
@@ -146,7 +144,7 @@ class ParticleStore<FieldList<Fields...>> {
   }
 
   std::tuple<AlignedVector<typename Fields::type>...> arrays_;
-  std::tuple<AlignedVector<double>, AlignedVector<std::int32_t>, AlignedVector<std::int64_t>> scratch_;
+  std::tuple<AlignedVector<double>, AlignedVector<float>, AlignedVector<std::int32_t>, AlignedVector<std::int64_t>> scratch_;
   std::size_t size_ = 0;
 };
 

@@ -17,13 +17,13 @@
 #include <vector>
 
 #include "../../kernels/contact_model.hpp"
+#include "../../kernels/mass_model.hpp"
 #include "../../kernels/pair_kernel.hpp"
 #include "../../kernels/pair_params.hpp"
 #include "../../kernels/segment_contact.hpp"
 #include "../error.hpp"
 #include "aligned_vector.hpp"
 #include "cell_list.hpp"
-#include "mass_model.hpp"
 #include "neighbour_list.hpp"
 #include "parallel.hpp"
 #include "particle_store.hpp"
@@ -39,8 +39,8 @@ template <class Model>
 using particle_fields_for =
     append_fields_if<Model::needs_rotation,
                      FieldList<field::X, field::Y, field::VX, field::VY, field::FX, field::FY, field::Radius,
-                               field::Mass, field::XRef, field::YRef, field::Material, field::Tag, field::Id>,
-                     field::Omega, field::Torque, field::Rotation, field::Inertia>;
+                               field::XRef, field::YRef, field::Material, field::Tag, field::Id>,
+                     field::Omega, field::Torque, field::Rotation>;
 
 /// Energies of the system, J (for balances and tests).
 struct EnergyReport {
@@ -88,6 +88,7 @@ class World {
         neighbours_(Model::has_friction, Model::has_rolling) {
     if (table_.materials() != materials_.size())
       throw std::invalid_argument("World: the pair table must have one row per material");
+    set_mass_coefficients();
   }
 
   // ---- set-up ------------------------------------------------------------------------------
@@ -100,22 +101,17 @@ class World {
       throw std::invalid_argument("World::add_particle: unknown material");
     const std::size_t k = store_.size();
     store_.resize(k + 1);
-    const MassProperties mp = mass_properties(mass_model_, radius, materials_[static_cast<std::size_t>(material)].density);
     set<field::X>(k, keep<Precision>(x));
     set<field::Y>(k, keep<Precision>(y));
-    set<field::XRef>(k, keep<Precision>(x));
-    set<field::YRef>(k, keep<Precision>(y));
+    set<field::XRef>(k, static_cast<float>(x));
+    set<field::YRef>(k, static_cast<float>(y));
     set<field::VX>(k, keep<Precision>(vx));
     set<field::VY>(k, keep<Precision>(vy));
     set<field::Radius>(k, radius);
-    set<field::Mass>(k, mp.mass);
     set<field::Material>(k, material);
     set<field::Tag>(k, static_cast<std::int32_t>(k));
     set<field::Id>(k, id);
-    if constexpr (Model::needs_rotation) {
-      set<field::Omega>(k, keep<Precision>(omega));
-      set<field::Inertia>(k, mp.inertia);
-    }
+    if constexpr (Model::needs_rotation) set<field::Omega>(k, keep<Precision>(omega));
     index_of_tag_.push_back(static_cast<std::int32_t>(k));
     uniform_material_ = k == 0 ? material : (material == uniform_material_ ? uniform_material_ : -1);
     initialised_ = false;
@@ -148,15 +144,10 @@ class World {
   void scale_radii(double factor) {
     if (!(factor > 0.0)) throw std::invalid_argument("World::scale_radii: factor must be positive");
     double* r = store_.template data<field::Radius>();
-    double* mass = store_.template data<field::Mass>();
-    const auto* mat = store_.template data<field::Material>();
     double grown = 0.0;
     for (std::size_t k = 0; k < size(); ++k) {
       grown = std::max(grown, std::abs(factor - 1.0) * r[k]);
       r[k] *= factor;
-      const MassProperties mp = mass_properties(mass_model_, r[k], materials_[static_cast<std::size_t>(mat[k])].density);
-      mass[k] = mp.mass;
-      if constexpr (Model::needs_rotation) store_.template data<field::Inertia>()[k] = mp.inertia;
     }
     growth_since_rebuild_ += grown;
   }
@@ -239,9 +230,11 @@ class World {
     a.expect("model", Model::describe());
     a.expect("precision", std::string(Precision::name));
     a.expect("materials", std::to_string(materials_.size()));
+    a.expect("mass model", std::string(mass_model_ == MassModel::sphere ? "sphere" : "disk"));
     a(materials_);
     store_.serialize(a);
     if constexpr (Archive::reading) {
+      set_mass_coefficients();
       const auto* mat = store_.template data<field::Material>();
       uniform_material_ = size() > 0 ? mat[0] : -1;
       for (std::size_t k = 1; k < size(); ++k)
@@ -316,14 +309,14 @@ class World {
     const auto* y = store_.template data<field::Y>();
     const auto* vx = store_.template data<field::VX>();
     const auto* vy = store_.template data<field::VY>();
-    const auto* mass = store_.template data<field::Mass>();
+    const ParticleMasses masses = particle_masses();
     for (std::size_t k = 0; k < size(); ++k) {
-      const double m = mass[k];
+      const double m = masses.mass(k);
       e.kinetic_translation += 0.5 * m * (vx[k] * vx[k] + vy[k] * vy[k]);
       e.gravity_potential -= m * (gravity_[0] * x[k] + gravity_[1] * y[k]);
       if constexpr (Model::needs_rotation) {
         const double w = store_.template data<field::Omega>()[k];
-        e.kinetic_rotation += 0.5 * w * w * store_.template data<field::Inertia>()[k];
+        e.kinetic_rotation += 0.5 * w * w * masses.inertia(k);
       }
     }
     for_each_contact([&](const TouchingContact& c) {
@@ -409,7 +402,7 @@ class World {
     const auto* vx = store_.template data<field::VX>();
     const auto* vy = store_.template data<field::VY>();
     const auto* r = store_.template data<field::Radius>();
-    const auto* mass = store_.template data<field::Mass>();
+    const ParticleMasses masses = particle_masses();
     double speed = 0.0, weight = 0.0, mean_d = 0.0, mmin = std::numeric_limits<double>::infinity();
     double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
     const double g = std::hypot(gravity_[0], gravity_[1]);
@@ -417,9 +410,10 @@ class World {
       double v = std::hypot(vx[k], vy[k]);
       if constexpr (Model::needs_rotation) v += std::abs(store_.template data<field::Omega>()[k]) * r[k];
       speed = std::max(speed, v);
-      weight += g * mass[k];
+      const double m = masses.mass(k);
+      weight += g * m;
       mean_d += 2.0 * r[k];
-      mmin = std::min(mmin, mass[k]);
+      mmin = std::min(mmin, m);
       x0 = std::min(x0, x[k] - r[k]);
       x1 = std::max(x1, x[k] + r[k]);
       y0 = std::min(y0, y[k] - r[k]);
@@ -560,23 +554,32 @@ class World {
     p.vx = store_.template data<field::VX>();
     p.vy = store_.template data<field::VY>();
     p.radius = store_.template data<field::Radius>();
-    p.mass = store_.template data<field::Mass>();
     p.material = store_.template data<field::Material>();
+    p.mass_coefficient = mass_coefficients_.data();
+    p.mass_cubic_weight = cubic_weight(mass_model_);
+    p.inertia_factor = inertia_factor(mass_model_);
     p.uniform_material = uniform_material_;
-    if constexpr (Model::needs_rotation) {
-      p.omega = store_.template data<field::Omega>();
-      p.inertia = store_.template data<field::Inertia>();
-    } else {
-      p.omega = nullptr;
-      p.inertia = nullptr;
-    }
+    p.omega = nullptr;
+    if constexpr (Model::needs_rotation) p.omega = store_.template data<field::Omega>();
     return p;
+  }
+
+  /// The particles' masses and moments of inertia, from their radii and materials.
+  [[nodiscard]] ParticleMasses particle_masses() const noexcept {
+    return {store_.template data<field::Radius>(), store_.template data<field::Material>(), mass_coefficients_.data(),
+            cubic_weight(mass_model_), inertia_factor(mass_model_),
+            uniform_material_ >= 0 ? mass_coefficients_[static_cast<std::size_t>(uniform_material_)] : 0.0};
   }
 
  private:
   template <class F>
   void set(std::size_t k, typename F::type v) {
     store_.template data<F>()[k] = v;
+  }
+
+  void set_mass_coefficients() {
+    mass_coefficients_.clear();
+    for (const auto& m : materials_) mass_coefficients_.push_back(mass_coefficient(mass_model_, m.density));
   }
 
   [[nodiscard]] double default_skin() const {
@@ -623,8 +626,9 @@ class World {
 
   [[nodiscard]] ContactBody body_of(std::size_t k, double lever) const {
     ContactBody b;
-    b.inv_mass = 1.0 / store_.template data<field::Mass>()[k];
-    if constexpr (Model::needs_rotation) b.inv_inertia = 1.0 / store_.template data<field::Inertia>()[k];
+    const ParticleMasses masses = particle_masses();
+    b.inv_mass = 1.0 / masses.mass(k);
+    if constexpr (Model::needs_rotation) b.inv_inertia = 1.0 / masses.inertia(k);
     b.lever = lever;
     return b;
   }
@@ -653,7 +657,7 @@ class World {
 
   /// The first half of a velocity-Verlet step in one pass over the particles: half kick
   /// (v += h F / m, omega += h T / I) and drift by `dt` (x += dt v, rotation += dt omega).
-  /// Returns the largest distance any particle now lies from where it was at the last
+  /// Returns the largest distance any particle may now lie from where it was at the last
   /// neighbour rebuild. (The second half kick is done where the forces are summed.)
   double kick_and_drift(double h, double dt) {
     const std::size_t n = size();
@@ -663,32 +667,37 @@ class World {
     double* vy = store_.template data<field::VY>();
     const double* fx = store_.template data<field::FX>();
     const double* fy = store_.template data<field::FY>();
-    const double* mass = store_.template data<field::Mass>();
-    const double* xr = store_.template data<field::XRef>();
-    const double* yr = store_.template data<field::YRef>();
-    double worst = 0.0;
-#pragma omp parallel for simd schedule(static) reduction(max : worst) if (n >= parallel_threshold)
+    const float* xr = store_.template data<field::XRef>();
+    const float* yr = store_.template data<field::YRef>();
+    [[maybe_unused]] double* w = nullptr;
+    [[maybe_unused]] double* rot = nullptr;
+    [[maybe_unused]] const double* t = nullptr;
+    if constexpr (Model::needs_rotation) {
+      w = store_.template data<field::Omega>();
+      rot = store_.template data<field::Rotation>();
+      t = store_.template data<field::Torque>();
+    }
+    const ParticleMasses masses = particle_masses();
+    double worst = 0.0, farthest = 0.0;
+#pragma omp parallel for simd schedule(static) reduction(max : worst, farthest) if (n >= parallel_threshold)
     for (std::size_t k = 0; k < n; ++k) {
-      const double inv_m = 1.0 / mass[k];
+      const double inv_m = 1.0 / masses.mass(k);
       vx[k] = keep<Precision>(vx[k] + h * fx[k] * inv_m);
       vy[k] = keep<Precision>(vy[k] + h * fy[k] * inv_m);
       x[k] = keep<Precision>(x[k] + dt * vx[k]);
       y[k] = keep<Precision>(y[k] + dt * vy[k]);
-      const double dx = x[k] - xr[k], dy = y[k] - yr[k];
+      const double dx = x[k] - double(xr[k]), dy = y[k] - double(yr[k]);
       worst = std::max(worst, dx * dx + dy * dy);
-    }
-    if constexpr (Model::needs_rotation) {
-      double* w = store_.template data<field::Omega>();
-      double* rot = store_.template data<field::Rotation>();
-      const double* t = store_.template data<field::Torque>();
-      const double* inertia = store_.template data<field::Inertia>();
-#pragma omp parallel for simd schedule(static) if (n >= parallel_threshold)
-      for (std::size_t k = 0; k < n; ++k) {
-        w[k] = keep<Precision>(w[k] + h * t[k] / inertia[k]);
+      farthest = std::max(farthest, std::abs(double(xr[k])) + std::abs(double(yr[k])));
+      if constexpr (Model::needs_rotation) {
+        const double r = masses.radius[k];
+        w[k] = keep<Precision>(w[k] + h * t[k] * inv_m / (masses.inertia_factor * r * r));
         rot[k] = keep<Precision>(rot[k] + dt * w[k]);
       }
     }
-    return std::sqrt(worst);
+    // The references are floats: each lies within half a float ulp of the position it
+    // rounds, at most |x| + |y| times 2^-24 away.
+    return std::sqrt(worst) + farthest * 0x1p-24;
   }
 
   // ---- neighbours --------------------------------------------------------------------------
@@ -722,13 +731,14 @@ class World {
       pair_tj_.resize(m);
     }
     // Reference positions for the drift criterion.
-    double* xr = store_.template data<field::XRef>();
-    double* yr = store_.template data<field::YRef>();
+    // Kept as floats (kick_and_drift adds their rounding to the drift): 8 bytes a particle.
+    float* xr = store_.template data<field::XRef>();
+    float* yr = store_.template data<field::YRef>();
     const double* xs = store_.template data<field::X>();
     const double* ys = store_.template data<field::Y>();
     for (std::size_t k = 0; k < n; ++k) {
-      xr[k] = xs[k];
-      yr[k] = ys[k];
+      xr[k] = static_cast<float>(xs[k]);
+      yr[k] = static_cast<float>(ys[k]);
     }
     wall_ref_.resize(walls_.size());
     for (std::size_t w = 0; w < walls_.size(); ++w) wall_ref_[w] = {walls_[w].displacement_x, walls_[w].displacement_y};
@@ -859,7 +869,7 @@ class World {
     double* fy = store_.template data<field::FY>();
     double* vx = store_.template data<field::VX>();
     double* vy = store_.template data<field::VY>();
-    const double* mass = store_.template data<field::Mass>();
+    const ParticleMasses masses = particle_masses();
     const double gx = gravity_[0], gy = gravity_[1];
     const std::span<const ParticleWallForce> wall_forces = wall_forces_;
 #pragma omp parallel if (n >= parallel_threshold)
@@ -881,8 +891,9 @@ class World {
           sy += pair_fy_[static_cast<std::size_t>(k)];
           if constexpr (Model::needs_rotation) st += pair_tj_[static_cast<std::size_t>(k)];
         }
-        double fxa = keep<Precision>(sx + gx * mass[a]);
-        double fya = keep<Precision>(sy + gy * mass[a]);
+        const double m = masses.mass(a);
+        double fxa = keep<Precision>(sx + gx * m);
+        double fya = keep<Precision>(sy + gy * m);
         double ta = keep<Precision>(st);
         for (; q < wall_forces.size() && static_cast<std::size_t>(wall_forces[q].particle) == a; ++q) {
           fxa = keep<Precision>(fxa - wall_forces[q].fx);
@@ -892,7 +903,7 @@ class World {
         fx[a] = fxa;
         fy[a] = fya;
         if (kick > 0.0) {
-          const double inv_m = 1.0 / mass[a];
+          const double inv_m = 1.0 / m;
           vx[a] = keep<Precision>(vx[a] + kick * fxa * inv_m);
           vy[a] = keep<Precision>(vy[a] + kick * fya * inv_m);
         }
@@ -900,7 +911,8 @@ class World {
           store_.template data<field::Torque>()[a] = ta;
           if (kick > 0.0) {
             double& w = store_.template data<field::Omega>()[a];
-            w = keep<Precision>(w + kick * ta / store_.template data<field::Inertia>()[a]);
+            const double r = masses.radius[a];
+            w = keep<Precision>(w + kick * ta * (1.0 / m) / (masses.inertia_factor * r * r));
           }
         }
       }
@@ -975,7 +987,7 @@ class World {
     const double* vx = store_.template data<field::VX>();
     const double* vy = store_.template data<field::VY>();
     const double* r = store_.template data<field::Radius>();
-    const double* mass = store_.template data<field::Mass>();
+    const ParticleMasses masses = particle_masses();
     const auto* mat = store_.template data<field::Material>();
     const auto* tag = store_.template data<field::Tag>();
     auto& found = local.found;
@@ -1023,7 +1035,7 @@ class World {
       kin.overlap = g.overlap;
       kin.r_eff = r[k];
       kin.sqrt_rd = std::sqrt(r[k] * g.overlap);
-      kin.m_eff = mass[k];
+      kin.m_eff = masses.mass(k);
       const double dvx = w.vx - vx[k], dvy = w.vy - vy[k];
       kin.v_n = dvx * g.nx + dvy * g.ny;
       kin.v_t = -dvx * g.ny + dvy * g.nx;
@@ -1033,7 +1045,7 @@ class World {
         const double wk = store_.template data<field::Omega>()[k];
         kin.v_t -= wk * lever;
         kin.omega_rel = wk;
-        if constexpr (Model::has_rolling) kin.i_roll = store_.template data<field::Inertia>()[k] + kin.m_eff * lever * lever;
+        if constexpr (Model::has_rolling) kin.i_roll = masses.inertia(k) + kin.m_eff * lever * lever;
       }
       const ContactForce<double> force = model_.evaluate(p, kin, true, dt_, c.spring_t, c.spring_r);
       // Force on the wall (j); the particle receives the opposite.
@@ -1050,6 +1062,7 @@ class World {
   std::vector<ElasticMaterial> materials_;
   PairTable table_;
   MassModel mass_model_;
+  std::vector<double> mass_coefficients_;  ///< per material (kernels/mass_model.hpp)
   Store store_;
   std::vector<std::int32_t> index_of_tag_;
   std::int32_t uniform_material_ = -1;  ///< the material all particles share, or -1

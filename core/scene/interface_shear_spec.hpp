@@ -6,7 +6,7 @@
 #include <optional>
 #include <vector>
 
-#include "../engine/mass_model.hpp"
+#include "../../kernels/mass_model.hpp"
 #include "surface.hpp"
 
 namespace interphase::scene {

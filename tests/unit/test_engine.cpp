@@ -103,11 +103,11 @@ TEST_CASE("Without walls and gravity, linear and angular momentum are conserved"
     const auto& s = w.particles();
     std::array<double, 3> p{0.0, 0.0, 0.0};
     for (std::size_t k = 0; k < w.size(); ++k) {
-      const double m = s.get<field::Mass>()[k];
+      const MassProperties mp = mass_properties(MassModel::sphere, s.get<field::Radius>()[k], quartz().density);
       const double vx = s.get<field::VX>()[k], vy = s.get<field::VY>()[k];
-      p[0] += m * vx;
-      p[1] += m * vy;
-      p[2] += m * (s.get<field::X>()[k] * vy - s.get<field::Y>()[k] * vx) + s.get<field::Omega>()[k] * s.get<field::Inertia>()[k];
+      p[0] += mp.mass * vx;
+      p[1] += mp.mass * vy;
+      p[2] += mp.mass * (s.get<field::X>()[k] * vy - s.get<field::Y>()[k] * vx) + s.get<field::Omega>()[k] * mp.inertia;
     }
     return p;
   };
