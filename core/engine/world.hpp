@@ -838,7 +838,10 @@ class World {
 
   /// Forces and torques of the current state on every particle. With `kick` > 0 the same pass
   /// over the particles also gives them the half kick v += kick F / m that ends a step.
+  /// One parallel region for the pairs, the walls and the sums: forking costs 7-12 us on this
+  /// project's 2-core virtual machine (a barrier 2-4 us), as much as a tenth of a step.
   void compute_forces(double kick = 0.0) {
+    const std::size_t n = size();
     const std::size_t m = neighbours_.size();
     const PairKernelParticles kp = kernel_particles();
     PairKernelPairs pairs{neighbours_.i(), neighbours_.j(), nullptr, nullptr};
@@ -853,18 +856,38 @@ class World {
     // vector body and scalar tail see the same pairs and results are bit-identical.
     constexpr std::size_t block = 256;
     const std::size_t blocks = (m + block - 1) / block;
-#pragma omp parallel for schedule(static) if (m >= parallel_threshold)
-    for (std::size_t b = 0; b < blocks; ++b)
-      compute_pair_forces(model_, table_, kp, pairs, out, b * block, std::min(m, (b + 1) * block), dt_);
-    compute_wall_forces();
-    sum_forces(kick);
+    const bool walls = prepare_wall_contacts();
+    const std::size_t near = wall_candidate_particles_.size();
+    const int threads = std::max(1, omp_get_max_threads());
+    if (static_cast<int>(wall_scratch_.size()) < threads) wall_scratch_.resize(static_cast<std::size_t>(threads));
+#pragma omp parallel num_threads(threads) if (std::max(n, m) >= parallel_threshold)
+    {
+#pragma omp for schedule(static) nowait
+      for (std::size_t b = 0; b < blocks; ++b)
+        compute_pair_forces(model_, table_, kp, pairs, out, b * block, std::min(m, (b + 1) * block), dt_);
+      if (walls) {
+        // The particles near walls shared among the threads in order; few, all on thread 0.
+        const int t = omp_get_thread_num();
+        WallScratch& local = wall_scratch_[static_cast<std::size_t>(t)];
+        local.contacts.clear();
+        local.forces.clear();
+        const IndexRange share = near >= wall_parallel_threshold ? thread_share(near) : IndexRange{0, t == 0 ? near : 0};
+        for (std::size_t q = share.begin; q < share.end; ++q) wall_contacts_of(q, local);
+      }
+#pragma omp barrier
+      if (walls) {
+#pragma omp single
+        join_wall_contacts(omp_get_num_threads());
+      }
+      const auto [begin, end] = thread_share(n);
+      sum_forces(begin, end, kick);
+    }
   }
 
-  /// Sums the per-pair results and the wall forces onto the particles, in a fixed order (a
-  /// particle's own pairs, the pairs it is the second of, its wall contacts): no atomics and
-  /// no dependence on the number of threads. Adds gravity; kicks if `kick` > 0.
-  void sum_forces(double kick) {
-    const std::size_t n = size();
+  /// Sums the per-pair results and the wall forces onto particles [begin, end), in a fixed
+  /// order (a particle's own pairs, the pairs it is the second of, its wall contacts): no
+  /// atomics and no dependence on the number of threads. Adds gravity; kicks if `kick` > 0.
+  void sum_forces(std::size_t begin, std::size_t end, double kick) {
     double* fx = store_.template data<field::FX>();
     double* fy = store_.template data<field::FY>();
     double* vx = store_.template data<field::VX>();
@@ -872,48 +895,44 @@ class World {
     const ParticleMasses masses = particle_masses();
     const double gx = gravity_[0], gy = gravity_[1];
     const std::span<const ParticleWallForce> wall_forces = wall_forces_;
-#pragma omp parallel if (n >= parallel_threshold)
-    {
-      const auto [begin, end] = thread_share(n);
-      auto q = static_cast<std::size_t>(
-          std::lower_bound(wall_forces.begin(), wall_forces.end(), begin,
-                           [](const ParticleWallForce& f, std::size_t a) { return static_cast<std::size_t>(f.particle) < a; }) -
-          wall_forces.begin());
-      for (std::size_t a = begin; a < end; ++a) {
-        double sx = 0.0, sy = 0.0, st = 0.0;
-        for (std::int32_t k = neighbours_.own_begin(a); k < neighbours_.own_begin(a + 1); ++k) {
-          sx -= pair_fx_[static_cast<std::size_t>(k)];
-          sy -= pair_fy_[static_cast<std::size_t>(k)];
-          if constexpr (Model::needs_rotation) st += pair_ti_[static_cast<std::size_t>(k)];
-        }
-        for (const std::int32_t k : neighbours_.reverse(a)) {
-          sx += pair_fx_[static_cast<std::size_t>(k)];
-          sy += pair_fy_[static_cast<std::size_t>(k)];
-          if constexpr (Model::needs_rotation) st += pair_tj_[static_cast<std::size_t>(k)];
-        }
-        const double m = masses.mass(a);
-        double fxa = keep<Precision>(sx + gx * m);
-        double fya = keep<Precision>(sy + gy * m);
-        double ta = keep<Precision>(st);
-        for (; q < wall_forces.size() && static_cast<std::size_t>(wall_forces[q].particle) == a; ++q) {
-          fxa = keep<Precision>(fxa - wall_forces[q].fx);
-          fya = keep<Precision>(fya - wall_forces[q].fy);
-          ta = keep<Precision>(ta + wall_forces[q].torque);
-        }
-        fx[a] = fxa;
-        fy[a] = fya;
+    auto q = static_cast<std::size_t>(
+        std::lower_bound(wall_forces.begin(), wall_forces.end(), begin,
+                         [](const ParticleWallForce& f, std::size_t a) { return static_cast<std::size_t>(f.particle) < a; }) -
+        wall_forces.begin());
+    for (std::size_t a = begin; a < end; ++a) {
+      double sx = 0.0, sy = 0.0, st = 0.0;
+      for (std::int32_t k = neighbours_.own_begin(a); k < neighbours_.own_begin(a + 1); ++k) {
+        sx -= pair_fx_[static_cast<std::size_t>(k)];
+        sy -= pair_fy_[static_cast<std::size_t>(k)];
+        if constexpr (Model::needs_rotation) st += pair_ti_[static_cast<std::size_t>(k)];
+      }
+      for (const std::int32_t k : neighbours_.reverse(a)) {
+        sx += pair_fx_[static_cast<std::size_t>(k)];
+        sy += pair_fy_[static_cast<std::size_t>(k)];
+        if constexpr (Model::needs_rotation) st += pair_tj_[static_cast<std::size_t>(k)];
+      }
+      const double m = masses.mass(a);
+      double fxa = keep<Precision>(sx + gx * m);
+      double fya = keep<Precision>(sy + gy * m);
+      double ta = keep<Precision>(st);
+      for (; q < wall_forces.size() && static_cast<std::size_t>(wall_forces[q].particle) == a; ++q) {
+        fxa = keep<Precision>(fxa - wall_forces[q].fx);
+        fya = keep<Precision>(fya - wall_forces[q].fy);
+        ta = keep<Precision>(ta + wall_forces[q].torque);
+      }
+      fx[a] = fxa;
+      fy[a] = fya;
+      if (kick > 0.0) {
+        const double inv_m = 1.0 / m;
+        vx[a] = keep<Precision>(vx[a] + kick * fxa * inv_m);
+        vy[a] = keep<Precision>(vy[a] + kick * fya * inv_m);
+      }
+      if constexpr (Model::needs_rotation) {
+        store_.template data<field::Torque>()[a] = ta;
         if (kick > 0.0) {
-          const double inv_m = 1.0 / m;
-          vx[a] = keep<Precision>(vx[a] + kick * fxa * inv_m);
-          vy[a] = keep<Precision>(vy[a] + kick * fya * inv_m);
-        }
-        if constexpr (Model::needs_rotation) {
-          store_.template data<field::Torque>()[a] = ta;
-          if (kick > 0.0) {
-            double& w = store_.template data<field::Omega>()[a];
-            const double r = masses.radius[a];
-            w = keep<Precision>(w + kick * ta * (1.0 / m) / (masses.inertia_factor * r * r));
-          }
+          double& w = store_.template data<field::Omega>()[a];
+          const double r = masses.radius[a];
+          w = keep<Precision>(w + kick * ta * (1.0 / m) / (masses.inertia_factor * r * r));
         }
       }
     }
@@ -921,10 +940,12 @@ class World {
 
   /// Particle-wall contacts: features found among each particle's candidate segments, springs
   /// carried from the previous step (or from the neighbouring feature the particle slid off).
-  /// The particles near walls are shared among the threads; their contacts and forces are
-  /// then joined in particle order, and the walls' sums taken in that order, so the result
-  /// does not depend on the number of threads.
-  void compute_wall_forces() {
+  /// The particles near walls are shared among the threads (wall_contacts_of); their contacts
+  /// and forces are then joined in particle order, and the walls' sums taken in that order,
+  /// so the result does not depend on the number of threads.
+  /// This part, before the threads start, clears the sums and readies the previous contacts;
+  /// false if there are no walls.
+  bool prepare_wall_contacts() {
     for (auto& w : walls_) {
       w.fx = w.fy = w.torque = 0.0;
       std::fill(w.segment_fx.begin(), w.segment_fx.end(), 0.0);
@@ -933,7 +954,7 @@ class World {
     previous_wall_contacts_.swap(wall_contacts_);
     wall_contacts_.clear();
     wall_forces_.clear();
-    if (walls_.empty()) return;
+    if (walls_.empty()) return false;
     // The previous contacts in the order of their particles' current indices: the order they
     // were made in, unless the particles were reordered since.
     const auto by_index = [this](const WallContact& a, const WallContact& b) {
@@ -944,23 +965,13 @@ class World {
     claimed_.assign(previous_wall_contacts_.size(), 0);
     centroids_.resize(walls_.size());
     for (std::size_t w = 0; w < walls_.size(); ++w) centroids_[w] = {walls_[w].centroid_x(), walls_[w].centroid_y()};
+    return true;
+  }
 
-    const std::size_t near = wall_candidate_particles_.size();
-    const int threads = std::max(1, omp_get_max_threads());
-    if (static_cast<int>(wall_scratch_.size()) < threads) wall_scratch_.resize(static_cast<std::size_t>(threads));
-    int used = 1;
-#pragma omp parallel num_threads(threads) if (near >= wall_parallel_threshold)
-    {
-#pragma omp single
-      used = omp_get_num_threads();
-      WallScratch& local = wall_scratch_[static_cast<std::size_t>(omp_get_thread_num())];
-      local.contacts.clear();
-      local.forces.clear();
-      const auto [begin, end] = thread_share(near);
-      for (std::size_t q = begin; q < end; ++q) wall_contacts_of(q, local);
-    }
-    // Join in thread order (= particle order) and sum onto the walls in that order.
-    for (int t = 0; t < used; ++t) {
+  /// Joins the first `threads` scratches in thread order (= particle order) and sums onto the
+  /// walls in that order.
+  void join_wall_contacts(int threads) {
+    for (int t = 0; t < threads; ++t) {
       const WallScratch& local = wall_scratch_[static_cast<std::size_t>(t)];
       wall_contacts_.insert(wall_contacts_.end(), local.contacts.begin(), local.contacts.end());
       for (std::size_t q = 0; q < local.forces.size(); ++q) {
