@@ -5,15 +5,16 @@ The pair kernel (kernels/pair_kernel.hpp, double arithmetic) does per pair, for 
 on the benchmark packing (one material, so the pair constants are broadcast, not gathered):
 
   bundle         divisions  square roots  gathers (8-byte loads at particle index)
-  full model         8           5        16 (x, y, vx, vy, omega, r, 1/m, 1/I of i and j)
-  no rolling         3           4        14
-  frictionless       3           3        12
+  full model         4           5        12 (x, y, vx, vy, omega, r of i and j)
+  no rolling         3           4        12
+  frictionless       3           3        10
 
-(with several materials add 2 gathers of the materials and 5, 4 or 2 of pair constants)
-(divisions: 1/|d|, R*, m*, and for rolling the masses and inertias from their inverses and
-I_r of Eq. 15; roots: |d|, sqrt(R* d), the dashpots sqrt(m* k_n), sqrt(m* k_t) and the rolling
-one). Everything else is a few dozen multiply-adds, far below these. bench_engine's ceiling/
-benchmarks measure this core's vectorised divide, sqrt and gather rates; the kernel cannot
+(with several materials add 2 gathers of the materials, 2 of mass coefficients and 5, 4 or 2
+of pair constants)
+(divisions: 1/|d|, R*, m*, and for rolling I_r of Eq. 15; masses and inertias follow from the
+radii, kernels/mass_model.hpp; roots: |d|, sqrt(R* d), the dashpots sqrt(m* k_n), sqrt(m* k_t)
+and the rolling one). Everything else is a few dozen multiply-adds, far below these.
+bench_engine's ceiling/ benchmarks measure this core's vectorised divide, sqrt and gather rates; the kernel cannot
 beat the time its divider needs (division and root share one unit) nor the time its loads
 need, and cannot be slower than both together without stalls: so
 
@@ -32,9 +33,9 @@ import subprocess
 import sys
 
 COUNTS = {  # bundle: (divisions, square roots, gathers) per pair
-    "FullModel": (8, 5, 16),
-    "NoRollingModel": (3, 4, 14),
-    "FrictionlessModel": (3, 3, 12),
+    "FullModel": (4, 5, 12),
+    "NoRollingModel": (3, 4, 12),
+    "FrictionlessModel": (3, 3, 10),
 }
 
 

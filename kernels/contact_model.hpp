@@ -83,7 +83,7 @@ struct ContactModel {
   /// rolling. Springs are updated in place; outside contact (overlap <= 0) everything is zero
   /// and the springs are dropped. No attraction: F_n = max(F_e - c_n v_n, 0).
   template <class T>
-  ContactForce<T> evaluate(const PairParams& p, const ContactKinematics<T>& c, bool touching, T dt,
+  INTERPHASE_ALWAYS_INLINE ContactForce<T> evaluate(const PairParams& p, const ContactKinematics<T>& c, bool touching, T dt,
                            T& spring_t, T& spring_r) const noexcept {
     const T k_n = Normal::stiffness(p, c.sqrt_rd);
     const T f_elastic = Normal::force(p, c.overlap, c.sqrt_rd);

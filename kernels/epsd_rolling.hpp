@@ -28,13 +28,13 @@ struct EpsdRolling {
   static constexpr std::string_view name = "epsd";
 
   template <class T>
-  static T stiffness(const PairParams& p, T k_n, T r_eff) noexcept {
+  INTERPHASE_ALWAYS_INLINE static T stiffness(const PairParams& p, T k_n, T r_eff) noexcept {
     return T(2.25 * p.rolling * p.rolling) * k_n * r_eff * r_eff;
   }
 
   /// Returns the rolling moment on i and updates the spring moment `spring`.
   template <class T>
-  static T apply(const PairParams& p, T k_r, T ratio, T i_roll, T omega_rel, T r_eff, T f_n, T dt,
+  INTERPHASE_ALWAYS_INLINE static T apply(const PairParams& p, T k_r, T ratio, T i_roll, T omega_rel, T r_eff, T f_n, T dt,
                  T& spring) noexcept {
     const T trial = spring - k_r * omega_rel * dt;
     const T limit = T(p.rolling) * r_eff * f_n;

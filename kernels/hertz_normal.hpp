@@ -4,6 +4,7 @@
 #include <string_view>
 
 #include "pair_params.hpp"
+#include "simd.hpp"
 
 namespace interphase {
 
@@ -15,12 +16,12 @@ struct HertzNormal {
 
   /// Elastic force, N, from overlap d and sqrt(R* d): 4/3 E* sqrt(R* d) d.
   template <class T>
-  static T force(const PairParams& p, T overlap, T sqrt_rd) noexcept {
+  INTERPHASE_ALWAYS_INLINE static T force(const PairParams& p, T overlap, T sqrt_rd) noexcept {
     return T(p.hertz) * sqrt_rd * overlap;
   }
   /// Tangent stiffness dF/dd = 2 E* sqrt(R* d), N/m: the stiffness damping and time steps use.
   template <class T>
-  static T stiffness(const PairParams& p, T sqrt_rd) noexcept {
+  INTERPHASE_ALWAYS_INLINE static T stiffness(const PairParams& p, T sqrt_rd) noexcept {
     return T(p.kn_factor) * sqrt_rd;
   }
   /// Elastic energy stored at overlap d: 8/15 E* sqrt(R*) d^(5/2) = 2/5 F_n d, J.

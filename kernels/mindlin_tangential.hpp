@@ -26,13 +26,13 @@ struct MindlinTangential {
   static constexpr std::string_view name = "mindlin";
 
   template <class T>
-  static T stiffness(const PairParams& p, T sqrt_rd) noexcept {
+  INTERPHASE_ALWAYS_INLINE static T stiffness(const PairParams& p, T sqrt_rd) noexcept {
     return T(p.kt_factor) * sqrt_rd;
   }
 
   /// Returns F_t on j along t and updates the spring force `spring`.
   template <class T>
-  static T apply(const PairParams& p, T k_t, T c_t, T v_t, T f_n, T dt, T& spring) noexcept {
+  INTERPHASE_ALWAYS_INLINE static T apply(const PairParams& p, T k_t, T c_t, T v_t, T f_n, T dt, T& spring) noexcept {
     const T trial_spring = spring - k_t * v_t * dt;
     const T trial = trial_spring - c_t * v_t;
     const T limit = T(p.sliding) * f_n;

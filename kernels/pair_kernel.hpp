@@ -8,6 +8,7 @@
 #include <type_traits>
 
 #include "contact_model.hpp"
+#include "kernel_isa.hpp"
 #include "mass_model.hpp"
 #include "pair_params.hpp"
 #include "simd.hpp"
@@ -157,12 +158,14 @@ struct UniformConstants {
 
 }  // namespace detail
 
-/// Pairs [begin, end), vectorised: a SIMD body over batches of pairs plus a scalar tail. The
-/// arithmetic is that of the results, T.
+namespace detail {
+
+/// Pairs [begin, end), vectorised for whatever target the caller is compiled for.
 template <class Model, class T>
-void compute_pair_forces(const Model& model, const PairTable& table, const PairKernelParticles& p,
-                         const PairKernelPairs& pairs, const PairKernelResults<T>& out, std::size_t begin,
-                         std::size_t end, double dt) {
+INTERPHASE_ALWAYS_INLINE inline void pair_forces_body(const Model& model, const PairTable& table,
+                                                      const PairKernelParticles& p, const PairKernelPairs& pairs,
+                                                      const PairKernelResults<T>& out, std::size_t begin,
+                                                      std::size_t end, double dt) {
   // Local copies: the compiler then knows the outputs cannot alias the array pointers.
   const PairKernelParticles pc = p;
   const PairKernelPairs qc = pairs;
@@ -172,14 +175,48 @@ void compute_pair_forces(const Model& model, const PairTable& table, const PairK
   // alias the outputs as far as GCC knows, and the full model's loop stayed scalar.
   if (pc.uniform_material >= 0) {
     const auto m = static_cast<std::size_t>(pc.uniform_material);
-    const detail::UniformConstants constants{table(m, m), pc.mass_coefficient[m]};
+    const UniformConstants constants{table(m, m), pc.mass_coefficient[m]};
     INTERPHASE_SIMD_LOOP
-    for (std::size_t k = begin; k < end; ++k) detail::pair_contact(model, constants, pc, qc, oc, k, h);
+    for (std::size_t k = begin; k < end; ++k) pair_contact(model, constants, pc, qc, oc, k, h);
   } else {
-    const detail::GatheredConstants constants{table.view()};
+    const GatheredConstants constants{table.view()};
     INTERPHASE_SIMD_LOOP
-    for (std::size_t k = begin; k < end; ++k) detail::pair_contact(model, constants, pc, qc, oc, k, h);
+    for (std::size_t k = begin; k < end; ++k) pair_contact(model, constants, pc, qc, oc, k, h);
   }
+}
+
+#if INTERPHASE_KERNEL_DISPATCH
+template <class Model, class T>
+INTERPHASE_TARGET_V3 void pair_forces_avx2(const Model& model, const PairTable& table, const PairKernelParticles& p,
+                                           const PairKernelPairs& pairs, const PairKernelResults<T>& out,
+                                           std::size_t begin, std::size_t end, double dt) {
+  pair_forces_body(model, table, p, pairs, out, begin, end, dt);
+}
+template <class Model, class T>
+INTERPHASE_TARGET_V4 void pair_forces_avx512(const Model& model, const PairTable& table, const PairKernelParticles& p,
+                                             const PairKernelPairs& pairs, const PairKernelResults<T>& out,
+                                             std::size_t begin, std::size_t end, double dt) {
+  pair_forces_body(model, table, p, pairs, out, begin, end, dt);
+}
+#endif
+
+}  // namespace detail
+
+/// Pairs [begin, end), vectorised: a SIMD body over batches of pairs plus a scalar tail, with
+/// the instruction set of kernel_isa() (kernel_isa.hpp). The arithmetic is that of the
+/// results, T.
+template <class Model, class T>
+void compute_pair_forces(const Model& model, const PairTable& table, const PairKernelParticles& p,
+                         const PairKernelPairs& pairs, const PairKernelResults<T>& out, std::size_t begin,
+                         std::size_t end, double dt) {
+#if INTERPHASE_KERNEL_DISPATCH
+  switch (kernel_isa()) {
+    case KernelIsa::avx512: return detail::pair_forces_avx512(model, table, p, pairs, out, begin, end, dt);
+    case KernelIsa::avx2: return detail::pair_forces_avx2(model, table, p, pairs, out, begin, end, dt);
+    case KernelIsa::baseline: break;
+  }
+#endif
+  detail::pair_forces_body(model, table, p, pairs, out, begin, end, dt);
 }
 
 /// The same pairs one at a time, never vectorised: the reference the SIMD path is tested against.

@@ -4,27 +4,6 @@
 
 #include <cmath>
 
-namespace interphase::simd {
-
-/// `condition ? a : b` without a branch (the compiler emits a blend).
-template <class T>
-inline T select(bool condition, T a, T b) noexcept {
-  return condition ? a : b;
-}
-
-/// sqrt of a value that is non-negative up to round-off.
-template <class T>
-inline T sqrt_clamped(T x) noexcept {
-  return std::sqrt(x > T(0) ? x : T(0));
-}
-
-template <class T>
-inline T sign_or_zero(T x) noexcept {
-  return T((T(0) < x) - (x < T(0)));
-}
-
-}  // namespace interphase::simd
-
 // `INTERPHASE_SIMD_LOOP` before a loop asks for a vectorised body with a scalar tail;
 // `INTERPHASE_SCALAR_LOOP` forbids vectorisation (the reference path a test compares with).
 // A kernel body must be inlined into its loop for the loop to vectorise. sqrt vectorises only
@@ -46,3 +25,24 @@ inline T sign_or_zero(T x) noexcept {
 #define INTERPHASE_SCALAR_LOOP
 #define INTERPHASE_NO_VECTORIZE
 #endif
+
+namespace interphase::simd {
+
+/// `condition ? a : b` without a branch (the compiler emits a blend).
+template <class T>
+INTERPHASE_ALWAYS_INLINE inline T select(bool condition, T a, T b) noexcept {
+  return condition ? a : b;
+}
+
+/// sqrt of a value that is non-negative up to round-off.
+template <class T>
+INTERPHASE_ALWAYS_INLINE inline T sqrt_clamped(T x) noexcept {
+  return std::sqrt(x > T(0) ? x : T(0));
+}
+
+template <class T>
+INTERPHASE_ALWAYS_INLINE inline T sign_or_zero(T x) noexcept {
+  return T((T(0) < x) - (x < T(0)));
+}
+
+}  // namespace interphase::simd

@@ -5,6 +5,8 @@
 #include <numbers>
 #include <string_view>
 
+#include "simd.hpp"
+
 namespace interphase {
 
 /// No dashpot: the contact is elastic (with friction, still dissipative by sliding).
@@ -12,9 +14,9 @@ struct NoDamping {
   static constexpr bool enabled = false;
   static constexpr std::string_view name = "none";
   template <class T>
-  T normal(T, T) const noexcept { return T(0); }
+  INTERPHASE_ALWAYS_INLINE T normal(T, T) const noexcept { return T(0); }
   template <class T>
-  T tangential(T, T) const noexcept { return T(0); }
+  INTERPHASE_ALWAYS_INLINE T tangential(T, T) const noexcept { return T(0); }
 };
 
 /// Dashpots c = 2 zeta sqrt(m* k) with the current tangent stiffness k of each mode, as PFC's
@@ -27,11 +29,11 @@ struct ViscousDamping {
   double ratio_tangential = 0.0;
 
   template <class T>
-  T normal(T m_eff, T k) const noexcept {
+  INTERPHASE_ALWAYS_INLINE T normal(T m_eff, T k) const noexcept {
     return T(2.0 * ratio_normal) * std::sqrt(m_eff * k);
   }
   template <class T>
-  T tangential(T m_eff, T k) const noexcept {
+  INTERPHASE_ALWAYS_INLINE T tangential(T m_eff, T k) const noexcept {
     return T(2.0 * ratio_tangential) * std::sqrt(m_eff * k);
   }
 };

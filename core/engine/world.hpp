@@ -1068,7 +1068,6 @@ class World {
     }
   }
 
-
   Model model_;
   std::vector<ElasticMaterial> materials_;
   PairTable table_;

@@ -151,19 +151,28 @@ TEMPLATE_TEST_CASE("The SIMD contact kernel equals the scalar kernel to 1e-13 re
   PairKernelPairs pa{nl.i(), nl.j(), ta.data(), ra.data()}, pb{nl.i(), nl.j(), tb.data(), rb.data()};
   PairKernelResults<TestType> oa{out_a.data(), out_a.data() + m, out_a.data() + 2 * m, out_a.data() + 3 * m};
   PairKernelResults<TestType> ob{out_b.data(), out_b.data() + m, out_b.data() + 2 * m, out_b.data() + 3 * m};
-  compute_pair_forces(w.model(), w.pair_table(), w.kernel_particles(), pa, oa, 0, m, 1e-8);
   compute_pair_forces_scalar(w.model(), w.pair_table(), w.kernel_particles(), pb, ob, 0, m, 1e-8);
-  double worst = 0.0, scale = 0.0;
-  int touching = 0;
-  for (std::size_t k = 0; k < 4 * m; ++k) {
-    worst = std::max(worst, static_cast<double>(std::abs(out_a[k] - out_b[k])));
-    scale = std::max(scale, static_cast<double>(std::abs(out_b[k])));
-    touching += k < m && out_b[k] != 0.0;
+  // Every instruction set this build can dispatch to here, the best last (it stays in use).
+  const KernelIsa best = kernel_isa_available();
+  for (const KernelIsa isa : {KernelIsa::baseline, KernelIsa::avx2, KernelIsa::avx512}) {
+    if (isa > best || limit_kernel_isa(isa) != isa) continue;
+    std::fill(ta.begin(), ta.end(), 1e-9);
+    std::fill(ra.begin(), ra.end(), 1e-12);
+    compute_pair_forces(w.model(), w.pair_table(), w.kernel_particles(), pa, oa, 0, m, 1e-8);
+    double worst = 0.0, scale = 0.0;
+    int touching = 0;
+    for (std::size_t k = 0; k < 4 * m; ++k) {
+      worst = std::max(worst, static_cast<double>(std::abs(out_a[k] - out_b[k])));
+      scale = std::max(scale, static_cast<double>(std::abs(out_b[k])));
+      touching += k < m && out_b[k] != 0.0;
+    }
+    for (std::size_t k = 0; k < m; ++k) worst = std::max(worst, std::abs(ta[k] - tb[k]) + std::abs(ra[k] - rb[k]));
+    INFO("kernels with " << kernel_isa_name(isa));
+    REQUIRE(touching > 100);
+    const double tolerance = std::is_same_v<TestType, double> ? 1e-13 : 1e-6;
+    CHECK(worst <= tolerance * scale);
   }
-  for (std::size_t k = 0; k < m; ++k) worst = std::max(worst, std::abs(ta[k] - tb[k]) + std::abs(ra[k] - rb[k]));
-  REQUIRE(touching > 100);
-  const double tolerance = std::is_same_v<TestType, double> ? 1e-13 : 1e-6;
-  CHECK(worst <= tolerance * scale);
+  REQUIRE(limit_kernel_isa(best) == best);
 
   SECTION("the constants broadcast for one material equal those gathered per pair, to the bit") {
     PairKernelParticles gathered = w.kernel_particles();

@@ -11,6 +11,7 @@
 
 #include "interphase/core/error.hpp"
 #include "interphase/core/version.hpp"
+#include "interphase/kernels/kernel_isa.hpp"
 #include "bands_command.hpp"
 #include "orient_command.hpp"
 #include "run_scene.hpp"
@@ -61,6 +62,10 @@ int interphase_main(int argc, char** argv) {
   run->add_option("--threads", options.threads, "Number of threads (default: OpenMP's choice)")
       ->check(CLI::Range(1, std::numeric_limits<int>::max()));
   run->add_flag("--no-progress", no_progress, "Do not print a progress line on stderr");
+  std::string kernel_isa_limit;
+  run->add_option("--kernel-isa", kernel_isa_limit,
+                  "Run the contact kernels with at most this instruction set (default: the best available)")
+      ->check(CLI::IsMember({"baseline", "avx2", "avx512"}));
   std::string status_file;
   run->add_option("--status-file", status_file,
                   "Interface shear: keep the run's stage and shear displacement in FILE as JSON (for sweeps and schedulers)")
@@ -87,6 +92,15 @@ int interphase_main(int argc, char** argv) {
       options.progress = !no_progress;
       options.figures = !no_figures;
       options.status_file = status_file;
+      if (!kernel_isa_limit.empty()) {
+        const KernelIsa wanted = kernel_isa_limit == "avx512" ? KernelIsa::avx512
+                                 : kernel_isa_limit == "avx2" ? KernelIsa::avx2
+                                                              : KernelIsa::baseline;
+        const KernelIsa got = limit_kernel_isa(wanted);
+        if (got != wanted)
+          std::cerr << "interphase: note: --kernel-isa " << kernel_isa_limit << ": the kernels run with "
+                    << kernel_isa_name(got) << ", the best this build has on this processor\n";
+      }
       if (stop_opt->count() > 0) options.stop_at = 1e-3 * stop_at_mm;
       if (resume_opt->count() > 0) {
         if (!overrides.empty()) throw InputError("--resume: --set is not allowed; the run keeps the overrides it began with");

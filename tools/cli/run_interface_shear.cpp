@@ -395,6 +395,7 @@ class ShearRun {
     j["shear_particle_steps_per_second"] =
         record_.shear_seconds > 0.0 ? static_cast<double>(world.size()) * shear_steps / record_.shear_seconds : 0.0;
     j["threads"] = omp_get_max_threads();
+    j["kernel_isa"] = kernel_isa_name(kernel_isa());
     j["resumed"] = resumed_;
     j["peak_stress_ratio"] = record_.peak;
     j["shear_displacement_at_peak_mm"] = 1e3 * record_.peak_at;

@@ -237,6 +237,7 @@ int run_with(const scene::SceneSpec& spec, const RunOptions& options) {
   j["particle_steps_per_second"] =
       wall_seconds > 0.0 ? static_cast<double>(world.size()) * static_cast<double>(world.steps()) / wall_seconds : 0.0;
   j["threads"] = omp_get_max_threads();
+  j["kernel_isa"] = kernel_isa_name(kernel_isa());
   j["neighbour_rebuilds"] = world.statistics().neighbour_rebuilds;
   j["reorders"] = world.statistics().reorders;
   j["skin_m"] = world.skin();

@@ -1,0 +1,85 @@
+// Which instruction set the contact kernels run with. A portable (baseline x86-64) build
+// compiles each kernel three times, for the baseline, for x86-64-v3 (AVX2 and FMA) and for
+// x86-64-v4 (AVX-512), and runs the best the processor has; a build that already targets
+// AVX2 or better (-march=native, say) runs what it was compiled for. Define
+// INTERPHASE_NO_DISPATCH to compile the kernels once, for the build's own target.
+#pragma once
+
+#include <atomic>
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(__AVX2__) && \
+    !defined(INTERPHASE_NO_DISPATCH)
+#define INTERPHASE_KERNEL_DISPATCH 1
+// Feature lists, not arch=x86-64-v3/v4: GCC inlines a function only into callers of the same
+// arch, and the model's evaluate() must inline into the kernel's loop.
+#define INTERPHASE_TARGET_V3 __attribute__((target("avx2,fma,bmi,bmi2,f16c,lzcnt,movbe")))
+#if defined(__clang__)
+#define INTERPHASE_TARGET_V4 \
+  __attribute__((target("avx2,fma,bmi,bmi2,f16c,lzcnt,movbe,avx512f,avx512bw,avx512cd,avx512dq,avx512vl")))
+#else
+// GCC's generic tuning would halve AVX-512's width; the -march=native build on this project's
+// AMD EPYC uses 512-bit vectors and is the faster (README, Benchmarks).
+#define INTERPHASE_TARGET_V4                                                                        \
+  __attribute__((target("avx2,fma,bmi,bmi2,f16c,lzcnt,movbe,avx512f,avx512bw,avx512cd,avx512dq,avx512vl," \
+                        "prefer-vector-width=512")))
+#endif
+#else
+#define INTERPHASE_KERNEL_DISPATCH 0
+#endif
+
+namespace interphase {
+
+enum class KernelIsa { baseline, avx2, avx512 };
+
+[[nodiscard]] constexpr const char* kernel_isa_name(KernelIsa isa) noexcept {
+  switch (isa) {
+    case KernelIsa::avx2: return "avx2";
+    case KernelIsa::avx512: return "avx512";
+    case KernelIsa::baseline: break;
+  }
+  return "baseline";
+}
+
+namespace detail {
+[[nodiscard]] inline KernelIsa detect_kernel_isa() noexcept {
+#if INTERPHASE_KERNEL_DISPATCH
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512cd") &&
+      __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl"))
+    return KernelIsa::avx512;
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi2"))
+    return KernelIsa::avx2;
+  return KernelIsa::baseline;
+#elif defined(__AVX512F__)
+  return KernelIsa::avx512;
+#elif defined(__AVX2__)
+  return KernelIsa::avx2;
+#else
+  return KernelIsa::baseline;
+#endif
+}
+inline std::atomic<KernelIsa>& kernel_isa_in_use() noexcept {
+  static std::atomic<KernelIsa> isa{detect_kernel_isa()};
+  return isa;
+}
+}  // namespace detail
+
+/// The best instruction set the kernels can use here: the processor's, as far as this build
+/// can dispatch, else the build's own.
+[[nodiscard]] inline KernelIsa kernel_isa_available() noexcept {
+  static const KernelIsa isa = detail::detect_kernel_isa();
+  return isa;
+}
+/// The instruction set the kernels run with now.
+[[nodiscard]] inline KernelIsa kernel_isa() noexcept { return detail::kernel_isa_in_use().load(std::memory_order_relaxed); }
+/// Runs the kernels with at most `isa` from now on (to compare paths, or to reproduce another
+/// machine's rounding); `isa` above what is available gives what is available. Returns the
+/// instruction set in use after the call. Only a dispatching build can go below its own target.
+inline KernelIsa limit_kernel_isa(KernelIsa isa) noexcept {
+  const KernelIsa best = kernel_isa_available();
+  const KernelIsa chosen = INTERPHASE_KERNEL_DISPATCH && isa < best ? isa : best;
+  detail::kernel_isa_in_use().store(chosen, std::memory_order_relaxed);
+  return chosen;
+}
+
+}  // namespace interphase
