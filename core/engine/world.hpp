@@ -183,31 +183,18 @@ class World {
 
   /// One velocity-Verlet step: half kick, drift (walls move), neighbour refresh if any body
   /// moved more than half the skin, forces, half kick.
-  /// One parallel region for the whole step unless the lists must be rebuilt (the rebuild
-  /// has parallel regions of its own): a fork costs 7-12 us on this project's 2-core virtual
-  /// machine, a barrier 2-4 us.
   void step() {
     if (!initialised_) initialise();
-    const int threads = std::max(1, omp_get_max_threads());
-    thread_drift_.resize(static_cast<std::size_t>(threads));
-    reserve_wall_scratch(threads);
-    bool rebuild_due = false;
-#pragma omp parallel num_threads(threads) if (std::max(size(), neighbours_.size()) >= parallel_threshold)
-    {
-      const auto [begin, end] = thread_share(size());
-      thread_drift_[static_cast<std::size_t>(omp_get_thread_num())] = kick_and_drift(0.5 * dt_, dt_, begin, end);
-#pragma omp barrier
-#pragma omp single
-      {
-        rebuild_due = move_walls_and_check_drift(omp_get_num_threads());
-        if (!rebuild_due) prepare_wall_contacts();
-      }
-      if (!rebuild_due) forces_in_region(0.5 * dt_);
+    const double max_drift = kick_and_drift(0.5 * dt_, dt_);
+    double wall_drift = 0.0;
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+      auto& wall = walls_[w];
+      wall.translate(wall.vx * dt_, wall.vy * dt_);
+      const double dx = wall.displacement_x - wall_ref_[w][0], dy = wall.displacement_y - wall_ref_[w][1];
+      wall_drift = std::max(wall_drift, std::sqrt(dx * dx + dy * dy));
     }
-    if (rebuild_due) {
-      rebuild(true);
-      compute_forces(0.5 * dt_);
-    }
+    if (max_drift + wall_drift + growth_since_rebuild_ > 0.5 * skin_) rebuild(true);
+    compute_forces(0.5 * dt_);
     for (const auto& wall : walls_) wall_work_ -= (wall.fx * wall.vx + wall.fy * wall.vy) * dt_;
     time_ += dt_;
     ++steps_;
@@ -668,16 +655,12 @@ class World {
 
   // ---- integration ---------------------------------------------------------------------------
 
-  /// How far particles [begin, end) may have moved since the last rebuild.
-  struct DriftBound {
-    double squared = 0.0;   ///< largest squared distance from the (float) reference
-    double farthest = 0.0;  ///< largest |x_ref| + |y_ref|, for the references' rounding
-  };
-
-  /// The first half of a velocity-Verlet step in one pass over particles [begin, end): half
-  /// kick (v += h F / m, omega += h T / I) and drift by `dt` (x += dt v, rotation += dt omega).
-  /// (The second half kick is done where the forces are summed.)
-  DriftBound kick_and_drift(double h, double dt, std::size_t begin, std::size_t end) {
+  /// The first half of a velocity-Verlet step in one pass over the particles: half kick
+  /// (v += h F / m, omega += h T / I) and drift by `dt` (x += dt v, rotation += dt omega).
+  /// Returns the largest distance any particle may now lie from where it was at the last
+  /// neighbour rebuild. (The second half kick is done where the forces are summed.)
+  double kick_and_drift(double h, double dt) {
+    const std::size_t n = size();
     double* x = store_.template data<field::X>();
     double* y = store_.template data<field::Y>();
     double* vx = store_.template data<field::VX>();
@@ -696,8 +679,8 @@ class World {
     }
     const ParticleMasses masses = particle_masses();
     double worst = 0.0, farthest = 0.0;
-#pragma omp simd reduction(max : worst, farthest)
-    for (std::size_t k = begin; k < end; ++k) {
+#pragma omp parallel for simd schedule(static) reduction(max : worst, farthest) if (n >= parallel_threshold)
+    for (std::size_t k = 0; k < n; ++k) {
       const double inv_m = 1.0 / masses.mass(k);
       vx[k] = keep<Precision>(vx[k] + h * fx[k] * inv_m);
       vy[k] = keep<Precision>(vy[k] + h * fy[k] * inv_m);
@@ -712,28 +695,9 @@ class World {
         rot[k] = keep<Precision>(rot[k] + dt * w[k]);
       }
     }
-    return {worst, farthest};
-  }
-
-  /// Moves the walls by a step and says whether anything (particles of the first `threads`
-  /// drift bounds, walls, radius growth) has moved more than half the skin since the rebuild.
-  bool move_walls_and_check_drift(int threads) {
-    DriftBound bound;
-    for (int t = 0; t < threads; ++t) {
-      bound.squared = std::max(bound.squared, thread_drift_[static_cast<std::size_t>(t)].squared);
-      bound.farthest = std::max(bound.farthest, thread_drift_[static_cast<std::size_t>(t)].farthest);
-    }
     // The references are floats: each lies within half a float ulp of the position it
     // rounds, at most |x| + |y| times 2^-24 away.
-    const double max_drift = std::sqrt(bound.squared) + bound.farthest * 0x1p-24;
-    double wall_drift = 0.0;
-    for (std::size_t w = 0; w < walls_.size(); ++w) {
-      auto& wall = walls_[w];
-      wall.translate(wall.vx * dt_, wall.vy * dt_);
-      const double dx = wall.displacement_x - wall_ref_[w][0], dy = wall.displacement_y - wall_ref_[w][1];
-      wall_drift = std::max(wall_drift, std::sqrt(dx * dx + dy * dy));
-    }
-    return max_drift + wall_drift + growth_since_rebuild_ > 0.5 * skin_;
+    return std::sqrt(worst) + farthest * 0x1p-24;
   }
 
   // ---- neighbours --------------------------------------------------------------------------
@@ -874,22 +838,10 @@ class World {
 
   /// Forces and torques of the current state on every particle. With `kick` > 0 the same pass
   /// over the particles also gives them the half kick v += kick F / m that ends a step.
+  /// One parallel region for the pairs, the walls and the sums: forking costs 7-12 us on this
+  /// project's 2-core virtual machine (a barrier 2-4 us), as much as a tenth of a step.
   void compute_forces(double kick = 0.0) {
-    const int threads = std::max(1, omp_get_max_threads());
-    reserve_wall_scratch(threads);
-    prepare_wall_contacts();
-#pragma omp parallel num_threads(threads) if (std::max(size(), neighbours_.size()) >= parallel_threshold)
-    forces_in_region(kick);
-  }
-
-  void reserve_wall_scratch(int threads) {
-    if (static_cast<int>(wall_scratch_.size()) < threads) wall_scratch_.resize(static_cast<std::size_t>(threads));
-  }
-
-  /// compute_forces' work, called by every thread of a parallel region (or outside one) once
-  /// prepare_wall_contacts() has run: the pairs, the wall contacts and the sums, with the
-  /// barriers between them.
-  void forces_in_region(double kick) {
+    const std::size_t n = size();
     const std::size_t m = neighbours_.size();
     const PairKernelParticles kp = kernel_particles();
     PairKernelPairs pairs{neighbours_.i(), neighbours_.j(), nullptr, nullptr};
@@ -904,27 +856,32 @@ class World {
     // vector body and scalar tail see the same pairs and results are bit-identical.
     constexpr std::size_t block = 256;
     const std::size_t blocks = (m + block - 1) / block;
+    const bool walls = prepare_wall_contacts();
+    const std::size_t near = wall_candidate_particles_.size();
+    const int threads = std::max(1, omp_get_max_threads());
+    if (static_cast<int>(wall_scratch_.size()) < threads) wall_scratch_.resize(static_cast<std::size_t>(threads));
+#pragma omp parallel num_threads(threads) if (std::max(n, m) >= parallel_threshold)
+    {
 #pragma omp for schedule(static) nowait
-    for (std::size_t b = 0; b < blocks; ++b)
-      compute_pair_forces(model_, table_, kp, pairs, out, b * block, std::min(m, (b + 1) * block), dt_);
-    const bool walls = !walls_.empty();
-    if (walls) {
-      // The particles near walls shared among the threads in order; few, all on thread 0.
-      const std::size_t near = wall_candidate_particles_.size();
-      const int t = omp_get_thread_num();
-      WallScratch& local = wall_scratch_[static_cast<std::size_t>(t)];
-      local.contacts.clear();
-      local.forces.clear();
-      const IndexRange share = near >= wall_parallel_threshold ? thread_share(near) : IndexRange{0, t == 0 ? near : 0};
-      for (std::size_t q = share.begin; q < share.end; ++q) wall_contacts_of(q, local);
-    }
+      for (std::size_t b = 0; b < blocks; ++b)
+        compute_pair_forces(model_, table_, kp, pairs, out, b * block, std::min(m, (b + 1) * block), dt_);
+      if (walls) {
+        // The particles near walls shared among the threads in order; few, all on thread 0.
+        const int t = omp_get_thread_num();
+        WallScratch& local = wall_scratch_[static_cast<std::size_t>(t)];
+        local.contacts.clear();
+        local.forces.clear();
+        const IndexRange share = near >= wall_parallel_threshold ? thread_share(near) : IndexRange{0, t == 0 ? near : 0};
+        for (std::size_t q = share.begin; q < share.end; ++q) wall_contacts_of(q, local);
+      }
 #pragma omp barrier
-    if (walls) {
+      if (walls) {
 #pragma omp single
-      join_wall_contacts(omp_get_num_threads());
+        join_wall_contacts(omp_get_num_threads());
+      }
+      const auto [begin, end] = thread_share(n);
+      sum_forces(begin, end, kick);
     }
-    const auto [begin, end] = thread_share(size());
-    sum_forces(begin, end, kick);
   }
 
   /// Sums the per-pair results and the wall forces onto particles [begin, end), in a fixed
@@ -986,8 +943,9 @@ class World {
   /// The particles near walls are shared among the threads (wall_contacts_of); their contacts
   /// and forces are then joined in particle order, and the walls' sums taken in that order,
   /// so the result does not depend on the number of threads.
-  /// This part, before the threads start, clears the sums and readies the previous contacts.
-  void prepare_wall_contacts() {
+  /// This part, before the threads start, clears the sums and readies the previous contacts;
+  /// false if there are no walls.
+  bool prepare_wall_contacts() {
     for (auto& w : walls_) {
       w.fx = w.fy = w.torque = 0.0;
       std::fill(w.segment_fx.begin(), w.segment_fx.end(), 0.0);
@@ -996,7 +954,7 @@ class World {
     previous_wall_contacts_.swap(wall_contacts_);
     wall_contacts_.clear();
     wall_forces_.clear();
-    if (walls_.empty()) return;
+    if (walls_.empty()) return false;
     // The previous contacts in the order of their particles' current indices: the order they
     // were made in, unless the particles were reordered since.
     const auto by_index = [this](const WallContact& a, const WallContact& b) {
@@ -1007,6 +965,7 @@ class World {
     claimed_.assign(previous_wall_contacts_.size(), 0);
     centroids_.resize(walls_.size());
     for (std::size_t w = 0; w < walls_.size(); ++w) centroids_[w] = {walls_[w].centroid_x(), walls_[w].centroid_y()};
+    return true;
   }
 
   /// Joins the first `threads` scratches in thread order (= particle order) and sums onto the
@@ -1131,7 +1090,6 @@ class World {
   std::vector<ParticleWallForce> wall_forces_;  ///< one per wall contact, in particle order
   std::vector<char> claimed_;                    ///< previous contacts whose springs were taken
   std::vector<WallScratch> wall_scratch_;        ///< one per thread
-  std::vector<DriftBound> thread_drift_;         ///< one per thread, for the step's drift check
   std::vector<std::array<double, 2>> centroids_;
   std::array<double, 2> gravity_{0.0, 0.0};
   double dt_ = 1e-6;
