@@ -27,7 +27,7 @@ struct MassProperties {
 [[nodiscard]] constexpr double inertia_factor(MassModel model) noexcept { return model == MassModel::sphere ? 0.4 : 0.5; }
 
 /// w in m = c r^2 (w r + 1 - w): 1 for spheres, 0 for disks. A weight rather than a flag, so
-/// that vectorised loops need no select (and the kernel's loop vectorises at all).
+/// that vectorised loops need no select.
 [[nodiscard]] constexpr double cubic_weight(MassModel model) noexcept { return model == MassModel::sphere ? 1.0 : 0.0; }
 
 /// m from the coefficient, the radius and the cubic weight: the one formula every part of the
