@@ -30,6 +30,7 @@
 namespace interphase {
 
 enum class KernelIsa { baseline, avx2, avx512 };
+inline constexpr KernelIsa all_kernel_isas[] = {KernelIsa::baseline, KernelIsa::avx2, KernelIsa::avx512};
 
 [[nodiscard]] constexpr const char* kernel_isa_name(KernelIsa isa) noexcept {
   switch (isa) {
@@ -58,10 +59,6 @@ namespace detail {
   return KernelIsa::baseline;
 #endif
 }
-inline std::atomic<KernelIsa>& kernel_isa_in_use() noexcept {
-  static std::atomic<KernelIsa> isa{detect_kernel_isa()};
-  return isa;
-}
 }  // namespace detail
 
 /// The best instruction set the kernels can use here: the processor's, as far as this build
@@ -70,6 +67,13 @@ inline std::atomic<KernelIsa>& kernel_isa_in_use() noexcept {
   static const KernelIsa isa = detail::detect_kernel_isa();
   return isa;
 }
+
+namespace detail {
+inline std::atomic<KernelIsa>& kernel_isa_in_use() noexcept {
+  static std::atomic<KernelIsa> isa{kernel_isa_available()};
+  return isa;
+}
+}  // namespace detail
 /// The instruction set the kernels run with now.
 [[nodiscard]] inline KernelIsa kernel_isa() noexcept { return detail::kernel_isa_in_use().load(std::memory_order_relaxed); }
 /// Runs the kernels with at most `isa` from now on (to compare paths, or to reproduce another

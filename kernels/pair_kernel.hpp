@@ -156,10 +156,6 @@ struct UniformConstants {
   }
 };
 
-}  // namespace detail
-
-namespace detail {
-
 /// Pairs [begin, end), vectorised for whatever target the caller is compiled for.
 template <class Model, class T>
 INTERPHASE_ALWAYS_INLINE inline void pair_forces_body(const Model& model, const PairTable& table,

@@ -235,6 +235,7 @@ class World {
     store_.serialize(a);
     if constexpr (Archive::reading) {
       set_mass_coefficients();
+      reference_rounding_ = reference_rounding();
       const auto* mat = store_.template data<field::Material>();
       uniform_material_ = size() > 0 ? mat[0] : -1;
       for (std::size_t k = 1; k < size(); ++k)
@@ -678,8 +679,8 @@ class World {
       t = store_.template data<field::Torque>();
     }
     const ParticleMasses masses = particle_masses();
-    double worst = 0.0, farthest = 0.0;
-#pragma omp parallel for simd schedule(static) reduction(max : worst, farthest) if (n >= parallel_threshold)
+    double worst = 0.0;
+#pragma omp parallel for simd schedule(static) reduction(max : worst) if (n >= parallel_threshold)
     for (std::size_t k = 0; k < n; ++k) {
       const double inv_m = 1.0 / masses.mass(k);
       vx[k] = keep<Precision>(vx[k] + h * fx[k] * inv_m);
@@ -688,16 +689,23 @@ class World {
       y[k] = keep<Precision>(y[k] + dt * vy[k]);
       const double dx = x[k] - double(xr[k]), dy = y[k] - double(yr[k]);
       worst = std::max(worst, dx * dx + dy * dy);
-      farthest = std::max(farthest, std::abs(double(xr[k])) + std::abs(double(yr[k])));
       if constexpr (Model::needs_rotation) {
-        const double r = masses.radius[k];
-        w[k] = keep<Precision>(w[k] + h * t[k] * inv_m / (masses.inertia_factor * r * r));
+        w[k] = keep<Precision>(w[k] + h * t[k] / masses.inertia(k));
         rot[k] = keep<Precision>(rot[k] + dt * w[k]);
       }
     }
-    // The references are floats: each lies within half a float ulp of the position it
-    // rounds, at most |x| + |y| times 2^-24 away.
-    return std::sqrt(worst) + farthest * 0x1p-24;
+    return std::sqrt(worst) + reference_rounding_;
+  }
+
+  /// How far the float reference positions may lie from the positions they round: half a
+  /// float ulp of each coordinate, at most (|x| + |y|) 2^-24.
+  [[nodiscard]] double reference_rounding() const noexcept {
+    const float* xr = store_.template data<field::XRef>();
+    const float* yr = store_.template data<field::YRef>();
+    double farthest = 0.0;
+    for (std::size_t k = 0; k < size(); ++k)
+      farthest = std::max(farthest, std::abs(double(xr[k])) + std::abs(double(yr[k])));
+    return farthest * 0x1p-24;
   }
 
   // ---- neighbours --------------------------------------------------------------------------
@@ -740,6 +748,7 @@ class World {
       xr[k] = static_cast<float>(xs[k]);
       yr[k] = static_cast<float>(ys[k]);
     }
+    reference_rounding_ = reference_rounding();
     wall_ref_.resize(walls_.size());
     for (std::size_t w = 0; w < walls_.size(); ++w) wall_ref_[w] = {walls_[w].displacement_x, walls_[w].displacement_y};
     build_wall_candidates(r_max);
@@ -811,6 +820,9 @@ class World {
     }
     bool operator()(std::int32_t tag, const WallContact& c) const noexcept {
       return index_of_tag[tag] < index_of_tag[c.tag];
+    }
+    bool operator()(const WallContact& a, const WallContact& b) const noexcept {
+      return index_of_tag[a.tag] < index_of_tag[b.tag];
     }
   };
 
@@ -931,8 +943,7 @@ class World {
         store_.template data<field::Torque>()[a] = ta;
         if (kick > 0.0) {
           double& w = store_.template data<field::Omega>()[a];
-          const double r = masses.radius[a];
-          w = keep<Precision>(w + kick * ta * (1.0 / m) / (masses.inertia_factor * r * r));
+          w = keep<Precision>(w + kick * ta / masses.inertia(a));
         }
       }
     }
@@ -957,9 +968,7 @@ class World {
     if (walls_.empty()) return false;
     // The previous contacts in the order of their particles' current indices: the order they
     // were made in, unless the particles were reordered since.
-    const auto by_index = [this](const WallContact& a, const WallContact& b) {
-      return index_of_tag(a.tag) < index_of_tag(b.tag);
-    };
+    const TagOrder by_index{index_of_tag_.data()};
     if (!std::is_sorted(previous_wall_contacts_.begin(), previous_wall_contacts_.end(), by_index))
       std::stable_sort(previous_wall_contacts_.begin(), previous_wall_contacts_.end(), by_index);
     claimed_.assign(previous_wall_contacts_.size(), 0);
@@ -1073,6 +1082,7 @@ class World {
   PairTable table_;
   MassModel mass_model_;
   std::vector<double> mass_coefficients_;  ///< per material (kernels/mass_model.hpp)
+  double reference_rounding_ = 0.0;        ///< see reference_rounding()
   Store store_;
   std::vector<std::int32_t> index_of_tag_;
   std::int32_t uniform_material_ = -1;  ///< the material all particles share, or -1

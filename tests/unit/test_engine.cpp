@@ -154,8 +154,8 @@ TEMPLATE_TEST_CASE("The SIMD contact kernel equals the scalar kernel to 1e-13 re
   compute_pair_forces_scalar(w.model(), w.pair_table(), w.kernel_particles(), pb, ob, 0, m, 1e-8);
   // Every instruction set this build can dispatch to here, the best last (it stays in use).
   const KernelIsa best = kernel_isa_available();
-  for (const KernelIsa isa : {KernelIsa::baseline, KernelIsa::avx2, KernelIsa::avx512}) {
-    if (isa > best || limit_kernel_isa(isa) != isa) continue;
+  for (const KernelIsa isa : all_kernel_isas) {
+    if (limit_kernel_isa(isa) != isa) continue;  // not available here
     std::fill(ta.begin(), ta.end(), 1e-9);
     std::fill(ra.begin(), ra.end(), 1e-12);
     compute_pair_forces(w.model(), w.pair_table(), w.kernel_particles(), pa, oa, 0, m, 1e-8);

@@ -63,9 +63,11 @@ int interphase_main(int argc, char** argv) {
       ->check(CLI::Range(1, std::numeric_limits<int>::max()));
   run->add_flag("--no-progress", no_progress, "Do not print a progress line on stderr");
   std::string kernel_isa_limit;
+  std::vector<std::string> kernel_isa_names;
+  for (const KernelIsa isa : all_kernel_isas) kernel_isa_names.emplace_back(kernel_isa_name(isa));
   run->add_option("--kernel-isa", kernel_isa_limit,
                   "Run the contact kernels with at most this instruction set (default: the best available)")
-      ->check(CLI::IsMember({"baseline", "avx2", "avx512"}));
+      ->check(CLI::IsMember(kernel_isa_names));
   std::string status_file;
   run->add_option("--status-file", status_file,
                   "Interface shear: keep the run's stage and shear displacement in FILE as JSON (for sweeps and schedulers)")
@@ -93,9 +95,9 @@ int interphase_main(int argc, char** argv) {
       options.figures = !no_figures;
       options.status_file = status_file;
       if (!kernel_isa_limit.empty()) {
-        const KernelIsa wanted = kernel_isa_limit == "avx512" ? KernelIsa::avx512
-                                 : kernel_isa_limit == "avx2" ? KernelIsa::avx2
-                                                              : KernelIsa::baseline;
+        KernelIsa wanted = KernelIsa::baseline;
+        for (const KernelIsa isa : all_kernel_isas)
+          if (kernel_isa_limit == kernel_isa_name(isa)) wanted = isa;
         const KernelIsa got = limit_kernel_isa(wanted);
         if (got != wanted)
           std::cerr << "interphase: note: --kernel-isa " << kernel_isa_limit << ": the kernels run with "
