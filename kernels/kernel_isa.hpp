@@ -7,6 +7,8 @@
 
 #include <atomic>
 
+#include "simd.hpp"
+
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(__AVX2__) && \
     !defined(INTERPHASE_NO_DISPATCH)
 #define INTERPHASE_KERNEL_DISPATCH 1
@@ -84,6 +86,36 @@ inline KernelIsa limit_kernel_isa(KernelIsa isa) noexcept {
   const KernelIsa chosen = INTERPHASE_KERNEL_DISPATCH && isa < best ? isa : best;
   detail::kernel_isa_in_use().store(chosen, std::memory_order_relaxed);
   return chosen;
+}
+
+#if INTERPHASE_KERNEL_DISPATCH
+namespace detail {
+template <class Body>
+INTERPHASE_TARGET_V3 decltype(auto) call_avx2(const Body& body) {
+  return body();
+}
+template <class Body>
+INTERPHASE_TARGET_V4 decltype(auto) call_avx512(const Body& body) {
+  return body();
+}
+}  // namespace detail
+#endif
+
+/// body(), compiled for the instruction set of kernel_isa(): a portable build compiles body
+/// once per instruction set and runs the copy this processor can. body must inline into those
+/// copies, so it is a lambda marked always-inline, and so are the functions it calls that do
+/// the work (simd.hpp's INTERPHASE_ALWAYS_INLINE):
+///     with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE { loop(begin, end); });
+template <class Body>
+INTERPHASE_ALWAYS_INLINE inline decltype(auto) with_kernel_isa(const Body& body) {
+#if INTERPHASE_KERNEL_DISPATCH
+  switch (kernel_isa()) {
+    case KernelIsa::avx512: return detail::call_avx512(body);
+    case KernelIsa::avx2: return detail::call_avx2(body);
+    case KernelIsa::baseline: break;
+  }
+#endif
+  return body();
 }
 
 }  // namespace interphase

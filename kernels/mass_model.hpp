@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <numbers>
 
+#include "simd.hpp"
+
 namespace interphase {
 
 /// `sphere`: m = 4/3 pi r^3 rho, I = 2/5 m r^2 (the default: 3D grains whose centres move in a
@@ -34,12 +36,41 @@ struct MassProperties {
 /// engine uses (kernels included, in their arithmetic type T), so all see the same mass. Exact
 /// in r^3 or r^2 for w = 1 or 0, fused multiply-add or not.
 template <class T>
-[[nodiscard]] constexpr T mass_from(T coefficient, T radius, T cubic) noexcept {
+[[nodiscard]] INTERPHASE_ALWAYS_INLINE constexpr T mass_from(T coefficient, T radius, T cubic) noexcept {
   return coefficient * radius * radius * (cubic * radius + (T(1) - cubic));
 }
 
-/// Masses and moments of inertia of particles held as structure-of-arrays radii and
-/// materials, with one mass coefficient per material.
+/// Masses and moments of inertia of particles held as structure-of-arrays radii, with the
+/// mass coefficient c(k) a particle's material gives (CommonCoefficient, MaterialCoefficient).
+template <class Coefficient>
+struct MassesOf {
+  const double* radius;
+  Coefficient coefficient;
+  double cubic;  ///< cubic_weight
+  double inertia_factor;
+
+  [[nodiscard]] INTERPHASE_ALWAYS_INLINE double mass(std::size_t k) const noexcept {
+    return mass_from(coefficient(k), radius[k], cubic);
+  }
+  [[nodiscard]] INTERPHASE_ALWAYS_INLINE double inertia(std::size_t k) const noexcept {
+    return inertia_factor * mass(k) * radius[k] * radius[k];
+  }
+};
+/// All particles of one material: no loads but the radius, and a loop over them vectorises.
+struct CommonCoefficient {
+  double value;
+  INTERPHASE_ALWAYS_INLINE double operator()(std::size_t) const noexcept { return value; }
+};
+/// Each particle's own material's coefficient: two loads (a gather in a vectorised loop).
+struct MaterialCoefficient {
+  const std::int32_t* material;
+  const double* per_material;
+  INTERPHASE_ALWAYS_INLINE double operator()(std::size_t k) const noexcept { return per_material[material[k]]; }
+};
+
+/// Masses of particles of one or several materials: mass(k) chooses per particle, visit(f)
+/// once, calling f with the MassesOf that applies (for loops that should vectorise: a
+/// per-particle choice between a constant and a gather keeps GCC's loop scalar).
 struct ParticleMasses {
   const double* radius;
   const std::int32_t* material;
@@ -48,10 +79,18 @@ struct ParticleMasses {
   double inertia_factor;
   double common_coefficient = 0.0;  ///< when all particles share one material (saves two loads), else 0
 
-  [[nodiscard]] double mass(std::size_t k) const noexcept {
+  [[nodiscard]] INTERPHASE_ALWAYS_INLINE double mass(std::size_t k) const noexcept {
     return mass_from(common_coefficient > 0.0 ? common_coefficient : coefficient[material[k]], radius[k], cubic);
   }
-  [[nodiscard]] double inertia(std::size_t k) const noexcept { return inertia_factor * mass(k) * radius[k] * radius[k]; }
+  [[nodiscard]] INTERPHASE_ALWAYS_INLINE double inertia(std::size_t k) const noexcept {
+    return inertia_factor * mass(k) * radius[k] * radius[k];
+  }
+  template <class F>
+  INTERPHASE_ALWAYS_INLINE decltype(auto) visit(F&& f) const {
+    if (common_coefficient > 0.0)
+      return f(MassesOf<CommonCoefficient>{radius, {common_coefficient}, cubic, inertia_factor});
+    return f(MassesOf<MaterialCoefficient>{radius, {material, coefficient}, cubic, inertia_factor});
+  }
 };
 
 [[nodiscard]] constexpr MassProperties mass_properties(MassModel model, double radius, double density) noexcept {

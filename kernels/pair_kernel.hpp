@@ -181,21 +181,6 @@ INTERPHASE_ALWAYS_INLINE inline void pair_forces_body(const Model& model, const 
   }
 }
 
-#if INTERPHASE_KERNEL_DISPATCH
-template <class Model, class T>
-INTERPHASE_TARGET_V3 void pair_forces_avx2(const Model& model, const PairTable& table, const PairKernelParticles& p,
-                                           const PairKernelPairs& pairs, const PairKernelResults<T>& out,
-                                           std::size_t begin, std::size_t end, double dt) {
-  pair_forces_body(model, table, p, pairs, out, begin, end, dt);
-}
-template <class Model, class T>
-INTERPHASE_TARGET_V4 void pair_forces_avx512(const Model& model, const PairTable& table, const PairKernelParticles& p,
-                                             const PairKernelPairs& pairs, const PairKernelResults<T>& out,
-                                             std::size_t begin, std::size_t end, double dt) {
-  pair_forces_body(model, table, p, pairs, out, begin, end, dt);
-}
-#endif
-
 }  // namespace detail
 
 /// Pairs [begin, end), vectorised: a SIMD body over batches of pairs plus a scalar tail, with
@@ -205,14 +190,7 @@ template <class Model, class T>
 void compute_pair_forces(const Model& model, const PairTable& table, const PairKernelParticles& p,
                          const PairKernelPairs& pairs, const PairKernelResults<T>& out, std::size_t begin,
                          std::size_t end, double dt) {
-#if INTERPHASE_KERNEL_DISPATCH
-  switch (kernel_isa()) {
-    case KernelIsa::avx512: return detail::pair_forces_avx512(model, table, p, pairs, out, begin, end, dt);
-    case KernelIsa::avx2: return detail::pair_forces_avx2(model, table, p, pairs, out, begin, end, dt);
-    case KernelIsa::baseline: break;
-  }
-#endif
-  detail::pair_forces_body(model, table, p, pairs, out, begin, end, dt);
+  with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE { detail::pair_forces_body(model, table, p, pairs, out, begin, end, dt); });
 }
 
 /// The same pairs one at a time, never vectorised: the reference the SIMD path is tested against.

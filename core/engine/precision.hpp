@@ -4,6 +4,8 @@
 #include <concepts>
 #include <string_view>
 
+#include "../../kernels/simd.hpp"
+
 namespace interphase {
 
 /// Everything in double: the reference.
@@ -45,7 +47,7 @@ concept PrecisionPolicy = requires {
 
 /// A state value as the policy keeps it.
 template <PrecisionPolicy P>
-inline double keep(double v) noexcept {
+INTERPHASE_ALWAYS_INLINE inline double keep(double v) noexcept {
   if constexpr (P::float_state) return static_cast<double>(static_cast<float>(v));
   return v;
 }

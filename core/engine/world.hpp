@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -662,6 +663,23 @@ class World {
   /// neighbour rebuild. (The second half kick is done where the forces are summed.)
   double kick_and_drift(double h, double dt) {
     const std::size_t n = size();
+    std::uint64_t worst = 0;
+#pragma omp parallel reduction(max : worst) if (n >= parallel_threshold)
+    {
+      const IndexRange share = thread_share(n);
+      const ParticleMasses masses = particle_masses();
+      worst = with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE {
+        return masses.visit([&](const auto& m) INTERPHASE_ALWAYS_INLINE { return kick_and_drift(share, m, h, dt); });
+      });
+    }
+    return std::sqrt(std::bit_cast<double>(worst)) + reference_rounding_;
+  }
+
+  /// kick_and_drift for particles [begin, end). Returns the bits of the largest squared drift:
+  /// non-negative doubles order as their bit patterns do, and an integer max reduction
+  /// vectorises with every compiler (Clang 14 leaves a double one scalar).
+  template <class Masses>
+  INTERPHASE_ALWAYS_INLINE std::uint64_t kick_and_drift(IndexRange share, const Masses& masses, double h, double dt) {
     double* x = store_.template data<field::X>();
     double* y = store_.template data<field::Y>();
     double* vx = store_.template data<field::VX>();
@@ -678,23 +696,23 @@ class World {
       rot = store_.template data<field::Rotation>();
       t = store_.template data<field::Torque>();
     }
-    const ParticleMasses masses = particle_masses();
-    double worst = 0.0;
-#pragma omp parallel for simd schedule(static) reduction(max : worst) if (n >= parallel_threshold)
-    for (std::size_t k = 0; k < n; ++k) {
+    std::uint64_t worst = 0;
+#pragma omp simd reduction(max : worst)
+    for (std::size_t k = share.begin; k < share.end; ++k) {
       const double inv_m = 1.0 / masses.mass(k);
       vx[k] = keep<Precision>(vx[k] + h * fx[k] * inv_m);
       vy[k] = keep<Precision>(vy[k] + h * fy[k] * inv_m);
       x[k] = keep<Precision>(x[k] + dt * vx[k]);
       y[k] = keep<Precision>(y[k] + dt * vy[k]);
       const double dx = x[k] - double(xr[k]), dy = y[k] - double(yr[k]);
-      worst = std::max(worst, dx * dx + dy * dy);
+      const auto drift = std::bit_cast<std::uint64_t>(dx * dx + dy * dy);
+      worst = drift > worst ? drift : worst;
       if constexpr (Model::needs_rotation) {
         w[k] = keep<Precision>(w[k] + h * t[k] / masses.inertia(k));
         rot[k] = keep<Precision>(rot[k] + dt * w[k]);
       }
     }
-    return std::sqrt(worst) + reference_rounding_;
+    return worst;
   }
 
   /// How far the float reference positions may lie from the positions they round: half a
@@ -891,15 +909,15 @@ class World {
 #pragma omp single
         join_wall_contacts(omp_get_num_threads());
       }
-      const auto [begin, end] = thread_share(n);
-      sum_forces(begin, end, kick);
+      const IndexRange share = thread_share(n);
+      with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE { sum_forces(share.begin, share.end, kick); });
     }
   }
 
   /// Sums the per-pair results and the wall forces onto particles [begin, end), in a fixed
   /// order (a particle's own pairs, the pairs it is the second of, its wall contacts): no
   /// atomics and no dependence on the number of threads. Adds gravity; kicks if `kick` > 0.
-  void sum_forces(std::size_t begin, std::size_t end, double kick) {
+  INTERPHASE_ALWAYS_INLINE void sum_forces(std::size_t begin, std::size_t end, double kick) {
     double* fx = store_.template data<field::FX>();
     double* fy = store_.template data<field::FY>();
     double* vx = store_.template data<field::VX>();
