@@ -675,44 +675,66 @@ class World {
     return std::sqrt(std::bit_cast<double>(worst)) + reference_rounding_;
   }
 
+  /// The arrays a kick reads and writes.
+  struct KickArrays {
+    double* vx;
+    double* vy;
+    double* omega;  ///< null without rotation
+    const double* fx;
+    const double* fy;
+    const double* torque;  ///< null without rotation
+  };
+  [[nodiscard]] KickArrays kick_arrays() noexcept {
+    KickArrays a{store_.template data<field::VX>(), store_.template data<field::VY>(), nullptr,
+                 store_.template data<field::FX>(), store_.template data<field::FY>(), nullptr};
+    if constexpr (Model::needs_rotation) {
+      a.omega = store_.template data<field::Omega>();
+      a.torque = store_.template data<field::Torque>();
+    }
+    return a;
+  }
+  /// Half kick of particle k: v += h F / m, omega += h T / I.
+  template <class Masses>
+  INTERPHASE_ALWAYS_INLINE static void kick(const KickArrays& a, const Masses& masses, std::size_t k, double h) noexcept {
+    const double inv_m = 1.0 / masses.mass(k);
+    a.vx[k] = keep<Precision>(a.vx[k] + h * a.fx[k] * inv_m);
+    a.vy[k] = keep<Precision>(a.vy[k] + h * a.fy[k] * inv_m);
+    if constexpr (Model::needs_rotation) a.omega[k] = keep<Precision>(a.omega[k] + h * a.torque[k] / masses.inertia(k));
+  }
+
   /// kick_and_drift for particles [begin, end). Returns the bits of the largest squared drift:
   /// non-negative doubles order as their bit patterns do, and an integer max reduction
   /// vectorises with every compiler (Clang 14 leaves a double one scalar).
   template <class Masses>
   INTERPHASE_ALWAYS_INLINE std::uint64_t kick_and_drift(IndexRange share, const Masses& masses, double h, double dt) {
+    const KickArrays a = kick_arrays();
     double* x = store_.template data<field::X>();
     double* y = store_.template data<field::Y>();
-    double* vx = store_.template data<field::VX>();
-    double* vy = store_.template data<field::VY>();
-    const double* fx = store_.template data<field::FX>();
-    const double* fy = store_.template data<field::FY>();
     const float* xr = store_.template data<field::XRef>();
     const float* yr = store_.template data<field::YRef>();
-    [[maybe_unused]] double* w = nullptr;
     [[maybe_unused]] double* rot = nullptr;
-    [[maybe_unused]] const double* t = nullptr;
-    if constexpr (Model::needs_rotation) {
-      w = store_.template data<field::Omega>();
-      rot = store_.template data<field::Rotation>();
-      t = store_.template data<field::Torque>();
-    }
+    if constexpr (Model::needs_rotation) rot = store_.template data<field::Rotation>();
     std::uint64_t worst = 0;
 #pragma omp simd reduction(max : worst)
     for (std::size_t k = share.begin; k < share.end; ++k) {
-      const double inv_m = 1.0 / masses.mass(k);
-      vx[k] = keep<Precision>(vx[k] + h * fx[k] * inv_m);
-      vy[k] = keep<Precision>(vy[k] + h * fy[k] * inv_m);
-      x[k] = keep<Precision>(x[k] + dt * vx[k]);
-      y[k] = keep<Precision>(y[k] + dt * vy[k]);
+      kick(a, masses, k, h);
+      x[k] = keep<Precision>(x[k] + dt * a.vx[k]);
+      y[k] = keep<Precision>(y[k] + dt * a.vy[k]);
       const double dx = x[k] - double(xr[k]), dy = y[k] - double(yr[k]);
       const auto drift = std::bit_cast<std::uint64_t>(dx * dx + dy * dy);
       worst = drift > worst ? drift : worst;
-      if constexpr (Model::needs_rotation) {
-        w[k] = keep<Precision>(w[k] + h * t[k] / masses.inertia(k));
-        rot[k] = keep<Precision>(rot[k] + dt * w[k]);
-      }
+      if constexpr (Model::needs_rotation) rot[k] = keep<Precision>(rot[k] + dt * a.omega[k]);
     }
     return worst;
+  }
+
+  /// The half kick alone, for particles [begin, end): a loop of its own, which vectorises (in
+  /// the force sum's loop the two divisions per particle stood in line behind its branches).
+  template <class Masses>
+  INTERPHASE_ALWAYS_INLINE void kick(IndexRange share, const Masses& masses, double h) {
+    const KickArrays a = kick_arrays();
+#pragma omp simd
+    for (std::size_t k = share.begin; k < share.end; ++k) kick(a, masses, k, h);
   }
 
   /// How far the float reference positions may lie from the positions they round: half a
@@ -866,11 +888,11 @@ class World {
   /// Fewer particles near walls than this are handled on one thread.
   static constexpr std::size_t wall_parallel_threshold = 256;
 
-  /// Forces and torques of the current state on every particle. With `kick` > 0 the same pass
-  /// over the particles also gives them the half kick v += kick F / m that ends a step.
+  /// Forces and torques of the current state on every particle. With `half_kick` > 0 the same
+  /// parallel region also gives them the half kick v += half_kick F / m that ends a step.
   /// One parallel region for the pairs, the walls and the sums: forking costs 7-12 us on this
   /// project's 2-core virtual machine (a barrier 2-4 us), as much as a tenth of a step.
-  void compute_forces(double kick = 0.0) {
+  void compute_forces(double half_kick = 0.0) {
     const std::size_t n = size();
     const std::size_t m = neighbours_.size();
     const PairKernelParticles kp = kernel_particles();
@@ -910,18 +932,21 @@ class World {
         join_wall_contacts(omp_get_num_threads());
       }
       const IndexRange share = thread_share(n);
-      with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE { sum_forces(share.begin, share.end, kick); });
+      const ParticleMasses masses = particle_masses();
+      with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE {
+        sum_forces(share.begin, share.end);
+        if (half_kick > 0.0)
+          masses.visit([&](const auto& m) INTERPHASE_ALWAYS_INLINE { this->kick(share, m, half_kick); });
+      });
     }
   }
 
   /// Sums the per-pair results and the wall forces onto particles [begin, end), in a fixed
   /// order (a particle's own pairs, the pairs it is the second of, its wall contacts): no
-  /// atomics and no dependence on the number of threads. Adds gravity; kicks if `kick` > 0.
-  INTERPHASE_ALWAYS_INLINE void sum_forces(std::size_t begin, std::size_t end, double kick) {
+  /// atomics and no dependence on the number of threads. Adds gravity.
+  INTERPHASE_ALWAYS_INLINE void sum_forces(std::size_t begin, std::size_t end) {
     double* fx = store_.template data<field::FX>();
     double* fy = store_.template data<field::FY>();
-    double* vx = store_.template data<field::VX>();
-    double* vy = store_.template data<field::VY>();
     const ParticleMasses masses = particle_masses();
     const double gx = gravity_[0], gy = gravity_[1];
     const std::span<const ParticleWallForce> wall_forces = wall_forces_;
@@ -952,18 +977,7 @@ class World {
       }
       fx[a] = fxa;
       fy[a] = fya;
-      if (kick > 0.0) {
-        const double inv_m = 1.0 / m;
-        vx[a] = keep<Precision>(vx[a] + kick * fxa * inv_m);
-        vy[a] = keep<Precision>(vy[a] + kick * fya * inv_m);
-      }
-      if constexpr (Model::needs_rotation) {
-        store_.template data<field::Torque>()[a] = ta;
-        if (kick > 0.0) {
-          double& w = store_.template data<field::Omega>()[a];
-          w = keep<Precision>(w + kick * ta / masses.inertia(a));
-        }
-      }
+      if constexpr (Model::needs_rotation) store_.template data<field::Torque>()[a] = ta;
     }
   }
 
