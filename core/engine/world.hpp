@@ -885,8 +885,6 @@ class World {
     std::vector<ParticleWallForce> forces;  ///< one per contact
     std::vector<FoundContact> found;
   };
-  /// Fewer particles near walls than this are handled on one thread.
-  static constexpr std::size_t wall_parallel_threshold = 256;
 
   /// Forces and torques of the current state on every particle. With `half_kick` > 0 the same
   /// parallel region also gives them the half kick v += half_kick F / m that ends a step.
@@ -907,36 +905,42 @@ class World {
     // Per-pair work in blocks whose boundaries do not depend on the thread count, so the
     // vector body and scalar tail see the same pairs and results are bit-identical.
     constexpr std::size_t block = 256;
-    const std::size_t blocks = (m + block - 1) / block;
     const bool walls = prepare_wall_contacts();
-    const std::size_t near = wall_candidate_particles_.size();
     const int threads = std::max(1, omp_get_max_threads());
     if (static_cast<int>(wall_scratch_.size()) < threads) wall_scratch_.resize(static_cast<std::size_t>(threads));
 #pragma omp parallel num_threads(threads) if (std::max(n, m) >= parallel_threshold)
     {
-#pragma omp for schedule(static) nowait
-      for (std::size_t b = 0; b < blocks; ++b)
+      // Each thread takes the pairs of the particles it sums and kicks (to whole blocks), and
+      // the particles near walls among them: another thread reading them would pull their
+      // cache lines away from it, and on this project's VM a line costs 0.24 us to move
+      // between cores (all walls on thread 0 made thread 1's kick 2.5 times slower).
+      const IndexRange mine = thread_share(n);
+      const auto first_block = [&](std::size_t a) {
+        return (static_cast<std::size_t>(neighbours_.own_begin(a)) + block - 1) / block;
+      };
+      for (std::size_t b = first_block(mine.begin); b < first_block(mine.end); ++b)
         compute_pair_forces(model_, table_, kp, pairs, out, b * block, std::min(m, (b + 1) * block), dt_);
       if (walls) {
-        // The particles near walls shared among the threads in order; few, all on thread 0.
-        const int t = omp_get_thread_num();
-        WallScratch& local = wall_scratch_[static_cast<std::size_t>(t)];
+        // In thread order, so in particle order when joined.
+        WallScratch& local = wall_scratch_[static_cast<std::size_t>(omp_get_thread_num())];
         local.contacts.clear();
         local.forces.clear();
-        const IndexRange share = near >= wall_parallel_threshold ? thread_share(near) : IndexRange{0, t == 0 ? near : 0};
-        for (std::size_t q = share.begin; q < share.end; ++q) wall_contacts_of(q, local);
+        const auto first = std::lower_bound(wall_candidate_particles_.begin(), wall_candidate_particles_.end(),
+                                            static_cast<std::int32_t>(mine.begin));
+        const auto last = std::lower_bound(first, wall_candidate_particles_.end(), static_cast<std::int32_t>(mine.end));
+        for (auto q = first; q != last; ++q)
+          wall_contacts_of(static_cast<std::size_t>(q - wall_candidate_particles_.begin()), local);
       }
 #pragma omp barrier
       if (walls) {
 #pragma omp single
         join_wall_contacts(omp_get_num_threads());
       }
-      const IndexRange share = thread_share(n);
       const ParticleMasses masses = particle_masses();
       with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE {
-        sum_forces(share.begin, share.end);
+        sum_forces(mine.begin, mine.end);
         if (half_kick > 0.0)
-          masses.visit([&](const auto& m) INTERPHASE_ALWAYS_INLINE { this->kick(share, m, half_kick); });
+          masses.visit([&](const auto& m) INTERPHASE_ALWAYS_INLINE { this->kick(mine, m, half_kick); });
       });
     }
   }

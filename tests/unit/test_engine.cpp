@@ -197,6 +197,9 @@ TEST_CASE("One and two threads give bit-identical trajectories", "[engine][omp]"
     add_random_packing(w, 70, 60, 0.4995e-3, 0.5e-3, 0.05, 20.0, 9, 0.9995e-3);
     REQUIRE(w.size() >= parallel_threshold);
     w.add_wall(Wall::polyline("floor", {-0.01, 0.08}, {-0.6e-3, -0.6e-3}, 0, 0.01, 0.0));
+    // The first column of particles presses on this one at every height, so both threads
+    // have wall contacts to join.
+    w.add_wall(Wall::polyline("left", {-0.499e-3, -0.499e-3}, {-0.01, 0.08}, 0));
     w.set_gravity(0.0, -9.81);
     w.set_reorder_every(1);
     w.set_time_step(0.2 * w.mode_steps_at_force(w.estimated_working_force()).critical());
