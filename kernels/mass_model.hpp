@@ -79,17 +79,17 @@ struct ParticleMasses {
   double inertia_factor;
   double common_coefficient = 0.0;  ///< when all particles share one material (saves two loads), else 0
 
-  [[nodiscard]] INTERPHASE_ALWAYS_INLINE double mass(std::size_t k) const noexcept {
-    return mass_from(common_coefficient > 0.0 ? common_coefficient : coefficient[material[k]], radius[k], cubic);
-  }
-  [[nodiscard]] INTERPHASE_ALWAYS_INLINE double inertia(std::size_t k) const noexcept {
-    return inertia_factor * mass(k) * radius[k] * radius[k];
-  }
   template <class F>
   INTERPHASE_ALWAYS_INLINE decltype(auto) visit(F&& f) const {
     if (common_coefficient > 0.0)
       return f(MassesOf<CommonCoefficient>{radius, {common_coefficient}, cubic, inertia_factor});
     return f(MassesOf<MaterialCoefficient>{radius, {material, coefficient}, cubic, inertia_factor});
+  }
+  [[nodiscard]] INTERPHASE_ALWAYS_INLINE double mass(std::size_t k) const noexcept {
+    return visit([k](const auto& m) INTERPHASE_ALWAYS_INLINE { return m.mass(k); });
+  }
+  [[nodiscard]] INTERPHASE_ALWAYS_INLINE double inertia(std::size_t k) const noexcept {
+    return visit([k](const auto& m) INTERPHASE_ALWAYS_INLINE { return m.inertia(k); });
   }
 };
 

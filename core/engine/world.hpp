@@ -660,7 +660,7 @@ class World {
   /// The first half of a velocity-Verlet step in one pass over the particles: half kick
   /// (v += h F / m, omega += h T / I) and drift by `dt` (x += dt v, rotation += dt omega).
   /// Returns the largest distance any particle may now lie from where it was at the last
-  /// neighbour rebuild. (The second half kick is done where the forces are summed.)
+  /// neighbour rebuild. (The second half kick ends compute_forces.)
   double kick_and_drift(double h, double dt) {
     const std::size_t n = size();
     std::uint64_t worst = 0;
@@ -888,8 +888,8 @@ class World {
 
   /// Forces and torques of the current state on every particle. With `half_kick` > 0 the same
   /// parallel region also gives them the half kick v += half_kick F / m that ends a step.
-  /// One parallel region for the pairs, the walls and the sums: forking costs 7-12 us on this
-  /// project's 2-core virtual machine (a barrier 2-4 us), as much as a tenth of a step.
+  /// One parallel region for the pairs, the walls, the sums and the kick: forking costs 3-12 us
+  /// on this project's 2-core virtual machine (a barrier 1.4-4 us), depending on the hour.
   void compute_forces(double half_kick = 0.0) {
     const std::size_t n = size();
     const std::size_t m = neighbours_.size();

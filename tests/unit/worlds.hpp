@@ -25,10 +25,11 @@ World<Model, Precision> make_world(ElasticMaterial m, double mu = 0.5, double mu
 
 /// Particles on a jittered square lattice of the given spacing (default: 0.98 of the largest
 /// diameter) with radii uniform in [r_min, r_max], random velocities up to v_max and spins up
-/// to w_max; neighbours overlap where their radii add up to more than the spacing.
+/// to w_max; neighbours overlap where their radii add up to more than the spacing. Material 0,
+/// or 1 for every material_1_every-th particle.
 template <class Model>
 void add_random_packing(World<Model>& w, int nx, int ny, double r_min, double r_max, double v_max, double w_max,
-                        unsigned seed, double spacing = 0.0) {
+                        unsigned seed, double spacing = 0.0, int material_1_every = 0) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   if (spacing <= 0.0) spacing = 2.0 * r_max * 0.98;
@@ -40,7 +41,8 @@ void add_random_packing(World<Model>& w, int nx, int ny, double r_min, double r_
       const double jitter = 0.25 * std::max(0.0, spacing - 2.0 * r_max);
       const double x = i * spacing + jitter * (u(rng) - 0.5);
       const double y = j * spacing + jitter * (u(rng) - 0.5);
-      w.add_particle(id++, x, y, r, 0, v_max * (2 * u(rng) - 1), v_max * (2 * u(rng) - 1), w_max * (2 * u(rng) - 1));
+      const std::int32_t material = material_1_every > 0 && id % material_1_every == 0 ? 1 : 0;
+      w.add_particle(id++, x, y, r, material, v_max * (2 * u(rng) - 1), v_max * (2 * u(rng) - 1), w_max * (2 * u(rng) - 1));
     }
 }
 
