@@ -209,14 +209,7 @@ TEST_CASE("One and two threads give bit-identical trajectories", "[engine][omp]"
       w.refresh_neighbours();
     }
     REQUIRE(w.neighbours().size() >= parallel_threshold);
-    std::vector<double> state;
-    for (std::int32_t tag = 0; tag < static_cast<std::int32_t>(w.size()); ++tag) {
-      const auto k = static_cast<std::size_t>(w.index_of_tag(tag));
-      state.push_back(w.particles().get<field::X>()[k]);
-      state.push_back(w.particles().get<field::VY>()[k]);
-      state.push_back(w.particles().get<field::Rotation>()[k]);
-    }
-    return state;
+    return trajectory_state(w);
   };
   const int saved = omp_get_max_threads();
   const auto one = run(1);
@@ -242,14 +235,7 @@ TEST_CASE("Every instruction set integrates the same trajectory, with one materi
     w.set_gravity(0.0, -9.81);
     w.set_time_step(0.2 * w.mode_steps_at_force(w.estimated_working_force()).critical());
     w.run(200);
-    std::vector<double> state;
-    for (std::int32_t tag = 0; tag < static_cast<std::int32_t>(w.size()); ++tag) {
-      const auto k = static_cast<std::size_t>(w.index_of_tag(tag));
-      state.push_back(w.particles().get<field::X>()[k]);
-      state.push_back(w.particles().get<field::VY>()[k]);
-      state.push_back(w.particles().get<field::Omega>()[k]);
-    }
-    return state;
+    return trajectory_state(w);
   };
   const KernelIsa best = kernel_isa_available();
   for (const bool two : {false, true}) {

@@ -46,4 +46,17 @@ void add_random_packing(World<Model>& w, int nx, int ny, double r_min, double r_
     }
 }
 
+/// What trajectory tests compare: each particle's x, vy and rotation, in tag order.
+template <class World>
+std::vector<double> trajectory_state(const World& w) {
+  std::vector<double> state;
+  for (std::int32_t tag = 0; tag < static_cast<std::int32_t>(w.size()); ++tag) {
+    const auto k = static_cast<std::size_t>(w.index_of_tag(tag));
+    state.push_back(w.particles().template get<field::X>()[k]);
+    state.push_back(w.particles().template get<field::VY>()[k]);
+    state.push_back(w.particles().template get<field::Rotation>()[k]);
+  }
+  return state;
+}
+
 }  // namespace interphase::testing
