@@ -17,12 +17,20 @@ struct IndexRange {
   std::size_t begin, end;
 };
 
+/// Shares start at a multiple of this many items: a whole cache line (64 bytes, the alignment
+/// of every AlignedVector) of floats, and so of doubles too. A share starting mid-line makes
+/// each of its vector loads and stores straddle two lines: on this project's machine the
+/// kick over particles [4663, 9327) took 1.6-2 times as long as over [0, 4663), in cache or not.
+inline constexpr std::size_t share_alignment = 16;
+
 /// The part of [0, n) the calling thread takes inside a parallel region: thread t of T gets
-/// [n t / T, n (t + 1) / T), so the parts are in thread order and cover [0, n) once.
+/// [n t / T, n (t + 1) / T), each end rounded down to a multiple of share_alignment (but the
+/// last, n), so the parts are in thread order and cover [0, n) once.
 [[nodiscard]] inline IndexRange thread_share(std::size_t n) noexcept {
   const auto t = static_cast<std::size_t>(omp_get_thread_num());
   const auto threads = static_cast<std::size_t>(omp_get_num_threads());
-  return {n * t / threads, n * (t + 1) / threads};
+  const auto cut = [&](std::size_t u) { return u == threads ? n : n * u / threads / share_alignment * share_alignment; };
+  return {cut(t), cut(t + 1)};
 }
 
 }  // namespace interphase

@@ -189,6 +189,34 @@ TEMPLATE_TEST_CASE("The SIMD contact kernel equals the scalar kernel to 1e-13 re
   }
 }
 
+TEST_CASE("Thread shares cover the range once, in order, each starting on a cache line", "[engine][omp]") {
+  const int saved = omp_get_max_threads();
+  for (const int threads : {1, 2, 3, 4}) {
+    for (const std::size_t n : {std::size_t{0}, std::size_t{1}, std::size_t{15}, std::size_t{16}, std::size_t{17},
+                                std::size_t{9327}, std::size_t{100001}}) {
+      std::vector<IndexRange> parts(static_cast<std::size_t>(threads));
+      int team = 0;
+#pragma omp parallel num_threads(threads)
+      {
+        parts[static_cast<std::size_t>(omp_get_thread_num())] = thread_share(n);
+#pragma omp single
+        team = omp_get_num_threads();
+      }
+      parts.resize(static_cast<std::size_t>(team));  // the runtime may give fewer threads
+      INFO(threads << " threads asked, " << team << " given, n = " << n);
+      CHECK(parts.front().begin == 0);
+      CHECK(parts.back().end == n);
+      for (std::size_t t = 0; t < parts.size(); ++t) {
+        CHECK(parts[t].begin <= parts[t].end);
+        CHECK(parts[t].begin % share_alignment == 0);
+        if (t + 1 < parts.size()) CHECK(parts[t].end == parts[t + 1].begin);
+      }
+      if (n == 100001) CHECK(parts.back().end - parts.back().begin <= n / parts.size() + share_alignment + 1);
+    }
+  }
+  omp_set_num_threads(saved);
+}
+
 TEST_CASE("One and two threads give bit-identical trajectories", "[engine][omp]") {
   auto run = [](int threads) {
     omp_set_num_threads(threads);
