@@ -1,8 +1,9 @@
-// Which instruction set the contact kernel runs with. A portable (baseline x86-64) build
-// compiles it three times, for the baseline, for AVX2 + FMA (x86-64-v3's features) and for
-// AVX-512 (x86-64-v4's), and runs the best the processor has; a build that already targets
-// AVX2 or better (-march=native, say) runs what it was compiled for. Define
-// INTERPHASE_NO_DISPATCH to compile the kernels once, for the build's own target.
+// Which instruction set the kernels run with: the contact kernel and the integrator's particle
+// loops, each passed to with_kernel_isa(). A portable (baseline x86-64) build compiles them
+// three times, for the baseline, for AVX2 + FMA (x86-64-v3's features) and for AVX-512
+// (x86-64-v4's), and runs the best the processor has; a build that already targets AVX2 or
+// better (-march=native, say) runs what it was compiled for. Define INTERPHASE_NO_DISPATCH to
+// compile the kernels once, for the build's own target.
 #pragma once
 
 #include <atomic>

@@ -663,11 +663,11 @@ class World {
   /// neighbour rebuild. (The second half kick ends compute_forces.)
   double kick_and_drift(double h, double dt) {
     const std::size_t n = size();
+    const ParticleMasses masses = particle_masses();
     std::uint64_t worst = 0;
 #pragma omp parallel reduction(max : worst) if (n >= parallel_threshold)
     {
       const IndexRange share = thread_share(n);
-      const ParticleMasses masses = particle_masses();
       worst = with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE {
         return masses.visit([&](const auto& m) INTERPHASE_ALWAYS_INLINE { return kick_and_drift(share, m, h, dt); });
       });
@@ -906,6 +906,7 @@ class World {
     // vector body and scalar tail see the same pairs and results are bit-identical.
     constexpr std::size_t block = 256;
     const bool walls = prepare_wall_contacts();
+    const ParticleMasses masses = particle_masses();
     const int threads = std::max(1, omp_get_max_threads());
     if (static_cast<int>(wall_scratch_.size()) < threads) wall_scratch_.resize(static_cast<std::size_t>(threads));
 #pragma omp parallel num_threads(threads) if (std::max(n, m) >= parallel_threshold)
@@ -913,7 +914,8 @@ class World {
       // Each thread takes the pairs of the particles it sums and kicks (to whole blocks), and
       // the particles near walls among them: another thread reading them would pull their
       // cache lines away from it, and on this project's VM a line costs 0.24 us to move
-      // between cores (all walls on thread 0 made thread 1's kick 2.5 times slower).
+      // between cores (all wall contacts on thread 0 cost two threads 6 % on the
+      // compare-lammps scene).
       const IndexRange mine = thread_share(n);
       const auto first_block = [&](std::size_t a) {
         return (static_cast<std::size_t>(neighbours_.own_begin(a)) + block - 1) / block;
@@ -936,9 +938,8 @@ class World {
 #pragma omp single
         join_wall_contacts(omp_get_num_threads());
       }
-      const ParticleMasses masses = particle_masses();
       with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE {
-        sum_forces(mine.begin, mine.end);
+        sum_forces(mine, masses);
         if (half_kick > 0.0)
           masses.visit([&](const auto& m) INTERPHASE_ALWAYS_INLINE { this->kick(mine, m, half_kick); });
       });
@@ -948,10 +949,10 @@ class World {
   /// Sums the per-pair results and the wall forces onto particles [begin, end), in a fixed
   /// order (a particle's own pairs, the pairs it is the second of, its wall contacts): no
   /// atomics and no dependence on the number of threads. Adds gravity.
-  INTERPHASE_ALWAYS_INLINE void sum_forces(std::size_t begin, std::size_t end) {
+  INTERPHASE_ALWAYS_INLINE void sum_forces(IndexRange share, const ParticleMasses& masses) {
+    const auto [begin, end] = share;
     double* fx = store_.template data<field::FX>();
     double* fy = store_.template data<field::FY>();
-    const ParticleMasses masses = particle_masses();
     const double gx = gravity_[0], gy = gravity_[1];
     const std::span<const ParticleWallForce> wall_forces = wall_forces_;
     auto q = static_cast<std::size_t>(
