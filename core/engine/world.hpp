@@ -25,6 +25,7 @@
 #include "../error.hpp"
 #include "aligned_vector.hpp"
 #include "cell_list.hpp"
+#include "load_balance.hpp"
 #include "neighbour_list.hpp"
 #include "parallel.hpp"
 #include "particle_store.hpp"
@@ -196,6 +197,8 @@ class World {
     }
     if (max_drift + wall_drift + growth_since_rebuild_ > 0.5 * skin_) rebuild(true);
     compute_forces(0.5 * dt_);
+    pair_balance_.end_step(team_);
+    particle_balance_.end_step(team_);
     for (const auto& wall : walls_) wall_work_ -= (wall.fx * wall.vx + wall.fy * wall.vy) * dt_;
     time_ += dt_;
     ++steps_;
@@ -207,6 +210,15 @@ class World {
   void refresh_neighbours() {
     if (!initialised_) initialise();
     rebuild(true);
+  }
+
+  /// Fixes where the threads' shares are cut (fractions of the particles, from 0 to 1, one
+  /// more than the threads): `pairs` for the pair and wall forces, `particles` for the sums,
+  /// kicks and drift. Results do not depend on the cuts; by default they move until the
+  /// threads finish together (load_balance.hpp). Empty vectors: back to that.
+  void fix_share_cuts(std::vector<double> pairs, std::vector<double> particles) {
+    pair_balance_.set_fractions(std::move(pairs), true);
+    particle_balance_.set_fractions(std::move(particles), true);
   }
 
   void run(std::int64_t steps) {
@@ -667,10 +679,12 @@ class World {
     std::uint64_t worst = 0;
 #pragma omp parallel reduction(max : worst) if (n >= parallel_threshold)
     {
-      const IndexRange share = thread_share(n);
+      const double start = omp_get_wtime();
+      const IndexRange share = particle_balance_.share(n);
       worst = with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE {
         return masses.visit([&](const auto& m) INTERPHASE_ALWAYS_INLINE { return kick_and_drift(share, m, h, dt); });
       });
+      particle_balance_.add_busy(omp_get_wtime() - start);
     }
     return std::sqrt(std::bit_cast<double>(worst)) + reference_rounding_;
   }
@@ -885,6 +899,38 @@ class World {
     std::vector<ParticleWallForce> forces;  ///< one per contact
     std::vector<FoundContact> found;
   };
+  /// Reads the wall forces of consecutive scratches, which hold them in particle order one
+  /// after the other, from the first force on a particle at or after `from` onwards.
+  class WallForceCursor {
+   public:
+    WallForceCursor(std::span<const WallScratch> scratches, std::size_t from) : scratches_(scratches) {
+      for (; scratch_ < scratches_.size(); ++scratch_) {
+        const auto& f = scratches_[scratch_].forces;
+        q_ = static_cast<std::size_t>(
+            std::lower_bound(f.begin(), f.end(), from,
+                             [](const ParticleWallForce& w, std::size_t a) { return static_cast<std::size_t>(w.particle) < a; }) -
+            f.begin());
+        if (q_ < f.size()) return;
+      }
+    }
+    /// The next force on particle `a` (null when there is none left): call with ascending `a`.
+    const ParticleWallForce* next_of(std::size_t a) noexcept {
+      if (scratch_ == scratches_.size()) return nullptr;
+      const auto& f = scratches_[scratch_].forces;
+      if (static_cast<std::size_t>(f[q_].particle) != a) return nullptr;
+      const ParticleWallForce* found = &f[q_];
+      if (++q_ == f.size()) {
+        q_ = 0;
+        while (++scratch_ < scratches_.size() && scratches_[scratch_].forces.empty()) {
+        }
+      }
+      return found;
+    }
+
+   private:
+    std::span<const WallScratch> scratches_;
+    std::size_t scratch_ = 0, q_ = 0;
+  };
 
   /// Forces and torques of the current state on every particle. With `half_kick` > 0 the same
   /// parallel region also gives them the half kick v += half_kick F / m that ends a step.
@@ -909,56 +955,67 @@ class World {
     const ParticleMasses masses = particle_masses();
     const int threads = std::max(1, omp_get_max_threads());
     if (static_cast<int>(wall_scratch_.size()) < threads) wall_scratch_.resize(static_cast<std::size_t>(threads));
+    int team = 1;
 #pragma omp parallel num_threads(threads) if (std::max(n, m) >= parallel_threshold)
     {
-      // Each thread takes the pairs of the particles it sums and kicks (to whole blocks), and
-      // the particles near walls among them: another thread reading them would pull their
-      // cache lines away from it, and on this project's VM a line costs 0.24 us to move
-      // between cores (all wall contacts on thread 0 cost two threads 6 % on the
-      // compare-lammps scene).
-      const IndexRange mine = thread_share(n);
+      // Two cuts, each moved until the threads finish together (load_balance.hpp): one for
+      // the pairs and walls before the barrier (the particles near a serrated wall cost
+      // several times the others), one for the sums and kicks after it and for the next
+      // drift. A thread's pairs are those of the particles in its first share (to whole
+      // blocks); the cuts lie close, so few particles' lines move between the cores' caches
+      // (on this project's VM a line costs 0.24 us to move).
+      const int thread = omp_get_thread_num();
+      double start = omp_get_wtime();
+      const IndexRange pair_share = pair_balance_.share(n);
       const auto first_block = [&](std::size_t a) {
         return (static_cast<std::size_t>(neighbours_.own_begin(a)) + block - 1) / block;
       };
-      for (std::size_t b = first_block(mine.begin); b < first_block(mine.end); ++b)
+      for (std::size_t b = first_block(pair_share.begin); b < first_block(pair_share.end); ++b)
         compute_pair_forces(model_, table_, kp, pairs, out, b * block, std::min(m, (b + 1) * block), dt_);
       if (walls) {
-        // In thread order, so in particle order when joined.
-        WallScratch& local = wall_scratch_[static_cast<std::size_t>(omp_get_thread_num())];
+        // In thread order, so in particle order when read one scratch after the other.
+        WallScratch& local = wall_scratch_[static_cast<std::size_t>(thread)];
         local.contacts.clear();
         local.forces.clear();
         const auto first = std::lower_bound(wall_candidate_particles_.begin(), wall_candidate_particles_.end(),
-                                            static_cast<std::int32_t>(mine.begin));
-        const auto last = std::lower_bound(first, wall_candidate_particles_.end(), static_cast<std::int32_t>(mine.end));
+                                            static_cast<std::int32_t>(pair_share.begin));
+        const auto last =
+            std::lower_bound(first, wall_candidate_particles_.end(), static_cast<std::int32_t>(pair_share.end));
         for (auto q = first; q != last; ++q)
           wall_contacts_of(static_cast<std::size_t>(q - wall_candidate_particles_.begin()), local);
       }
+      pair_balance_.add_busy(omp_get_wtime() - start);
 #pragma omp barrier
-      if (walls) {
-#pragma omp single
-        join_wall_contacts(omp_get_num_threads());
+      start = omp_get_wtime();
+      const int scratches = walls ? omp_get_num_threads() : 0;
+      // Thread 0 joins the wall contacts while the others sum; nothing in this region reads
+      // what the join writes.
+      if (thread == 0) {
+        team = omp_get_num_threads();
+        join_wall_contacts(scratches);
       }
+      const IndexRange mine = particle_balance_.share(n);
       with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE {
-        sum_forces(mine, masses);
+        sum_forces(mine, masses, scratches);
         if (half_kick > 0.0)
           masses.visit([&](const auto& m) INTERPHASE_ALWAYS_INLINE { this->kick(mine, m, half_kick); });
       });
+      particle_balance_.add_busy(omp_get_wtime() - start);
     }
+    team_ = team;
   }
 
   /// Sums the per-pair results and the wall forces onto particles [begin, end), in a fixed
   /// order (a particle's own pairs, the pairs it is the second of, its wall contacts): no
-  /// atomics and no dependence on the number of threads. Adds gravity.
-  INTERPHASE_ALWAYS_INLINE void sum_forces(IndexRange share, const ParticleMasses& masses) {
+  /// atomics and no dependence on the number of threads or where the shares are cut. Adds
+  /// gravity. The wall forces are read from the first `scratches` threads' scratches, which
+  /// hold them in particle order one after the other.
+  INTERPHASE_ALWAYS_INLINE void sum_forces(IndexRange share, const ParticleMasses& masses, int scratches) {
     const auto [begin, end] = share;
     double* fx = store_.template data<field::FX>();
     double* fy = store_.template data<field::FY>();
     const double gx = gravity_[0], gy = gravity_[1];
-    const std::span<const ParticleWallForce> wall_forces = wall_forces_;
-    auto q = static_cast<std::size_t>(
-        std::lower_bound(wall_forces.begin(), wall_forces.end(), begin,
-                         [](const ParticleWallForce& f, std::size_t a) { return static_cast<std::size_t>(f.particle) < a; }) -
-        wall_forces.begin());
+    WallForceCursor wall_forces(std::span<const WallScratch>(wall_scratch_).first(static_cast<std::size_t>(scratches)), begin);
     for (std::size_t a = begin; a < end; ++a) {
       double sx = 0.0, sy = 0.0, st = 0.0;
       for (std::int32_t k = neighbours_.own_begin(a); k < neighbours_.own_begin(a + 1); ++k) {
@@ -975,10 +1032,10 @@ class World {
       double fxa = keep<Precision>(sx + gx * m);
       double fya = keep<Precision>(sy + gy * m);
       double ta = keep<Precision>(st);
-      for (; q < wall_forces.size() && static_cast<std::size_t>(wall_forces[q].particle) == a; ++q) {
-        fxa = keep<Precision>(fxa - wall_forces[q].fx);
-        fya = keep<Precision>(fya - wall_forces[q].fy);
-        ta = keep<Precision>(ta + wall_forces[q].torque);
+      while (const ParticleWallForce* f = wall_forces.next_of(a)) {
+        fxa = keep<Precision>(fxa - f->fx);
+        fya = keep<Precision>(fya - f->fy);
+        ta = keep<Precision>(ta + f->torque);
       }
       fx[a] = fxa;
       fy[a] = fya;
@@ -1001,7 +1058,6 @@ class World {
     }
     previous_wall_contacts_.swap(wall_contacts_);
     wall_contacts_.clear();
-    wall_forces_.clear();
     if (walls_.empty()) return false;
     // The previous contacts in the order of their particles' current indices: the order they
     // were made in, unless the particles were reordered since.
@@ -1031,7 +1087,6 @@ class World {
         w.segment_fy[seg] += f.fy;
         w.torque += f.wall_torque;
       }
-      wall_forces_.insert(wall_forces_.end(), local.forces.begin(), local.forces.end());
     }
   }
 
@@ -1134,7 +1189,6 @@ class World {
   std::vector<std::int32_t> wall_candidate_offsets_;
   std::vector<std::array<std::int32_t, 2>> wall_candidates_;
   std::vector<WallContact> wall_contacts_, previous_wall_contacts_;
-  std::vector<ParticleWallForce> wall_forces_;  ///< one per wall contact, in particle order
   std::vector<char> claimed_;                    ///< previous contacts whose springs were taken
   std::vector<WallScratch> wall_scratch_;        ///< one per thread
   std::vector<std::array<double, 2>> centroids_;
@@ -1148,6 +1202,10 @@ class World {
   std::int64_t steps_ = 0;
   bool initialised_ = false;
   WorldStatistics stats_;
+  /// Where the threads' shares are cut: for the pairs and walls, and for the particles'
+  /// sums, kicks and drift (compute_forces).
+  LoadBalance pair_balance_, particle_balance_;
+  int team_ = 1;  ///< threads the last compute_forces ran on
 };
 
 }  // namespace interphase

@@ -217,8 +217,52 @@ TEST_CASE("Thread shares cover the range once, in order, each starting on a cach
   omp_set_num_threads(saved);
 }
 
-TEST_CASE("One and two threads give bit-identical trajectories", "[engine][omp]") {
-  auto run = [](int threads) {
+TEST_CASE("The load balance moves the cuts until threads of different speeds finish together", "[engine][omp]") {
+  // Thread 1 needs three times as long per particle as thread 0: equal times need 3/4 : 1/4.
+  LoadBalance balance;
+  const std::size_t n = 9327;
+  const auto fake_step = [&] {
+#pragma omp parallel num_threads(2)
+    {
+      const IndexRange share = balance.share(n);
+      const double per_particle = omp_get_thread_num() == 0 ? 1e-9 : 3e-9;
+      balance.add_busy(per_particle * static_cast<double>(share.end - share.begin));
+    }
+    balance.end_step(2);
+  };
+  int team = 0;
+#pragma omp parallel num_threads(2)
+#pragma omp single
+  team = omp_get_num_threads();
+  if (team < 2) {
+    WARN("the OpenMP runtime gives one thread: nothing to balance");
+    return;
+  }
+  for (int s = 0; s < 20 * LoadBalance::window; ++s) fake_step();
+  REQUIRE(balance.fractions().size() == 3);
+  CHECK(balance.fractions()[1] == Approx(0.75).margin(0.01));
+  // Fixed cuts stay; the shares still cover [0, n) in order, aligned.
+  balance.set_fractions({0.0, 0.1, 1.0}, true);
+  for (int s = 0; s < 4 * LoadBalance::window; ++s) fake_step();
+  CHECK(balance.fractions()[1] == 0.1);
+  std::array<IndexRange, 2> parts{};
+#pragma omp parallel num_threads(2)
+  parts[static_cast<std::size_t>(omp_get_thread_num())] = balance.share(n);
+  CHECK(parts[0].begin == 0);
+  CHECK(parts[0].end == 928);  // 932.7 rounded down to a multiple of 16
+  CHECK(parts[1].begin == 928);
+  CHECK(parts[1].end == n);
+  // A team of another size gets equal shares until the cuts are set again.
+  balance.set_fractions({});
+  balance.end_step(3);
+  REQUIRE(balance.fractions().size() == 4);
+  CHECK(balance.fractions()[1] == Approx(1.0 / 3.0));
+}
+
+TEST_CASE("One and two threads give bit-identical trajectories, wherever the shares are cut", "[engine][omp]") {
+  // cuts: none (the load balance moves them), or fixed for the pairs and the particles, far
+  // apart, so that threads compute pairs of particles another thread sums.
+  auto run = [](int threads, std::vector<double> pair_cuts = {}, std::vector<double> particle_cuts = {}) {
     omp_set_num_threads(threads);
     auto w = make_world<FullModel>(quartz(), 0.5, 0.2, 0.5, 0.5);
     // Above parallel_threshold particles and pairs, so that both threads really work.
@@ -231,6 +275,7 @@ TEST_CASE("One and two threads give bit-identical trajectories", "[engine][omp]"
     w.set_gravity(0.0, -9.81);
     w.set_reorder_every(1);
     w.set_time_step(0.2 * w.mode_steps_at_force(w.estimated_working_force()).critical());
+    if (!pair_cuts.empty()) w.fix_share_cuts(pair_cuts, particle_cuts);
     // Forced rebuilds with live springs: the parallel build and the spring restore run too.
     for (int round = 0; round < 10; ++round) {
       w.run(100);
@@ -242,8 +287,14 @@ TEST_CASE("One and two threads give bit-identical trajectories", "[engine][omp]"
   const int saved = omp_get_max_threads();
   const auto one = run(1);
   const auto two = run(2);
+  const auto pairs_low = run(2, {0.0, 0.2, 1.0}, {0.0, 0.7, 1.0});
+  const auto pairs_high = run(2, {0.0, 0.9, 1.0}, {0.0, 0.3, 1.0});
+  const auto three = run(3, {0.0, 0.1, 0.5, 1.0}, {0.0, 0.6, 0.65, 1.0});
   omp_set_num_threads(saved);
   CHECK(one == two);
+  CHECK(one == pairs_low);
+  CHECK(one == pairs_high);
+  CHECK(one == three);
 }
 
 TEST_CASE("Every instruction set integrates the same trajectory, with one material or two", "[engine][simd]") {
