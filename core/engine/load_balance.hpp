@@ -36,10 +36,11 @@ class LoadBalance {
   }
 
   /// Adds time the calling thread spent on its share (not waiting) in the current window.
-  /// Each thread writes only its own slot.
+  /// Each thread writes only its own slot; a team of another size than the cuts are for
+  /// (one thread between parallel steps, say) is not counted.
   void add_busy(double seconds) noexcept {
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    if (t < busy_.size()) busy_[t].seconds += seconds;
+    if (static_cast<std::size_t>(omp_get_num_threads()) != busy_.size()) return;
+    busy_[static_cast<std::size_t>(omp_get_thread_num())].seconds += seconds;
   }
 
   /// Called once per step outside the parallel regions, with the team size the step used.

@@ -677,9 +677,10 @@ class World {
     const std::size_t n = size();
     const ParticleMasses masses = particle_masses();
     std::uint64_t worst = 0;
+    // Busy times count from the fork, so a thread that wakes late gets a smaller share.
+    const double start = omp_get_wtime();
 #pragma omp parallel reduction(max : worst) if (n >= parallel_threshold)
     {
-      const double start = omp_get_wtime();
       const IndexRange share = particle_balance_.share(n);
       worst = with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE {
         return masses.visit([&](const auto& m) INTERPHASE_ALWAYS_INLINE { return kick_and_drift(share, m, h, dt); });
@@ -956,6 +957,7 @@ class World {
     const int threads = std::max(1, omp_get_max_threads());
     if (static_cast<int>(wall_scratch_.size()) < threads) wall_scratch_.resize(static_cast<std::size_t>(threads));
     int team = 1;
+    const double fork = omp_get_wtime();
 #pragma omp parallel num_threads(threads) if (std::max(n, m) >= parallel_threshold)
     {
       // Two cuts, each moved until the threads finish together (load_balance.hpp): one for
@@ -965,7 +967,6 @@ class World {
       // blocks); the cuts lie close, so few particles' lines move between the cores' caches
       // (on this project's VM a line costs 0.24 us to move).
       const int thread = omp_get_thread_num();
-      double start = omp_get_wtime();
       const IndexRange pair_share = pair_balance_.share(n);
       const auto first_block = [&](std::size_t a) {
         return (static_cast<std::size_t>(neighbours_.own_begin(a)) + block - 1) / block;
@@ -984,9 +985,9 @@ class World {
         for (auto q = first; q != last; ++q)
           wall_contacts_of(static_cast<std::size_t>(q - wall_candidate_particles_.begin()), local);
       }
-      pair_balance_.add_busy(omp_get_wtime() - start);
+      pair_balance_.add_busy(omp_get_wtime() - fork);  // from the fork: see kick_and_drift
 #pragma omp barrier
-      start = omp_get_wtime();
+      const double start = omp_get_wtime();
       const int scratches = walls ? omp_get_num_threads() : 0;
       // Thread 0 joins the wall contacts while the others sum; nothing in this region reads
       // what the join writes.

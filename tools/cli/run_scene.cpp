@@ -21,6 +21,7 @@
 #include "interphase/core/scene/build_world.hpp"
 #include "interphase/core/version.hpp"
 #include "progress.hpp"
+#include "time_step_choice.hpp"
 
 namespace interphase::cli {
 
@@ -28,33 +29,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using io::append_number;
-
-/// How the time step was chosen, for the summary.
-struct TimeStepChoice {
-  double dt = 0.0;
-  double working_force = 0.0;
-  ModeSteps at_working_force;
-  double rayleigh = 0.0;
-  bool automatic = true;
-};
-
-template <class World>
-TimeStepChoice choose_time_step(World& w, const scene::SceneSpec& spec) {
-  TimeStepChoice c;
-  c.working_force = spec.time.working_force ? *spec.time.working_force : w.estimated_working_force();
-  c.at_working_force = w.mode_steps_at_force(c.working_force);
-  c.rayleigh = w.rayleigh_step();
-  c.automatic = !spec.time.dt.has_value();
-  if (spec.time.dt) {
-    c.dt = *spec.time.dt;
-  } else {
-    const double critical = c.at_working_force.critical();
-    // Nothing can touch (no particles, or no stiffness): any step is stable; take the Rayleigh one.
-    c.dt = spec.time.safety * (std::isfinite(critical) ? critical : (std::isfinite(c.rayleigh) ? c.rayleigh : 1e-6));
-  }
-  w.set_time_step(c.dt);
-  return c;
-}
 
 /// Rows of trajectory.csv: every particle, every `output.every` steps.
 template <class World>

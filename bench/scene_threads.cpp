@@ -1,0 +1,180 @@
+// Thread scaling of a scene, measured so that a drifting machine cannot fake or hide it: one
+// world steps in short chunks that take turns (one thread on each CPU in turn, then two
+// threads, ...), so every configuration sees the same minutes of the machine. On this
+// project's 2-core virtual machine a core's speed changes by up to 1.4x from one minute to
+// the next, and the two cores differ by as much, so the ratio of two separate runs (one
+// thread, then two) came out anywhere from 1.2 to 2.1.
+//
+//   bench_scene_threads SCENE.toml [--threads 2] [--chunk 500] [--steps N]
+//
+// SCENE is a generic scene (bench/compare-lammps writes one); its time step and contact
+// model are chosen as `interphase run` chooses them. Prints the particle-steps per second of
+// one thread pinned to each CPU and of each thread count, and for each count its speed-up
+// against one thread on the mean CPU and on the fastest, and its efficiency (its rate over
+// the sum of the rates of as many CPUs, the fastest first); the same figures as one JSON
+// line. Errors: a message and exit status 2.
+#include <omp.h>
+#include <pthread.h>
+#include <sched.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <functional>
+#include <stdexcept>
+#include <cstdint>
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "interphase/core/error.hpp"
+#include "interphase/core/scene/build_world.hpp"
+#include "scene_loader.hpp"
+#include "time_step_choice.hpp"
+
+namespace {
+
+using namespace interphase;
+
+struct Options {
+  std::string scene;
+  std::vector<int> threads{2};
+  std::int64_t chunk = 500;
+  std::int64_t steps = 0;  ///< per thread count; 0: the scene's time.steps
+};
+
+/// One configuration's chunks: `threads` threads, or one thread pinned to `cpu` (>= 0).
+struct CountResult {
+  int threads = 0;
+  int cpu = -1;
+  std::int64_t steps = 0;
+  double seconds = 0.0;
+};
+
+/// The CPUs this process may run on.
+std::vector<int> allowed_cpus() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  std::vector<int> cpus;
+  if (sched_getaffinity(0, sizeof set, &set) != 0) return cpus;
+  for (int c = 0; c < CPU_SETSIZE; ++c)
+    if (CPU_ISSET(c, &set)) cpus.push_back(c);
+  return cpus;
+}
+
+/// Runs the calling thread on `cpus` only.
+void pin_calling_thread(const std::vector<int>& cpus) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  for (const int c : cpus) CPU_SET(c, &set);
+  if (pthread_setaffinity_np(pthread_self(), sizeof set, &set) != 0) throw std::runtime_error("cannot pin the thread");
+}
+
+template <class Model>
+std::vector<CountResult> measure(const scene::SceneSpec& spec, const Options& o) {
+  auto world = scene::build_world<Model>(spec);
+  cli::choose_time_step(world, spec);
+  world.initialise();
+  const std::int64_t steps = o.steps > 0 ? o.steps : (spec.time.steps ? *spec.time.steps : 20000);
+  const std::vector<int> cpus = allowed_cpus();
+  std::vector<CountResult> results;
+  for (const int c : cpus) results.push_back({1, c});
+  for (const int t : o.threads) results.push_back({t, -1});
+  // The thread counts' untimed chunks come first, while this thread may use every CPU:
+  // OpenMP's threads start now, with that affinity. Then one untimed chunk pinned.
+  const auto configure = [&](const CountResult& r) {
+    pin_calling_thread(r.cpu >= 0 ? std::vector<int>{r.cpu} : cpus);
+    omp_set_num_threads(r.threads);
+  };
+  for (auto it = results.rbegin(); it != results.rend(); ++it) {
+    configure(*it);
+    world.run(o.chunk);
+  }
+  while (results.front().steps < steps) {
+    for (auto& r : results) {
+      configure(r);
+      const auto start = std::chrono::steady_clock::now();
+      world.run(o.chunk);
+      r.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      r.steps += o.chunk;
+    }
+  }
+  pin_calling_thread(cpus);
+  std::printf("%zu particles, %s, chunks of %lld steps taking turns, %lld steps at each count\n", world.size(),
+              Model::describe().c_str(), static_cast<long long>(o.chunk), static_cast<long long>(results.front().steps));
+  return results;
+}
+
+int run(const Options& o) {
+  const scene::SceneSpec spec = cli::load_scene(o.scene);
+  if (spec.interface_shear)
+    throw InputError(o.scene + ": an interface shear scene prepares its sample first; give a generic scene "
+                     "(bench/compare-lammps writes one)");
+  std::vector<CountResult> results;
+  switch (scene::choose_bundle(spec)) {
+    case scene::ModelBundle::full: results = measure<FullModel>(spec, o); break;
+    case scene::ModelBundle::no_rolling: results = measure<NoRollingModel>(spec, o); break;
+    case scene::ModelBundle::frictionless: results = measure<FrictionlessModel>(spec, o); break;
+  }
+  const double n = static_cast<double>(spec.particles.size());
+  const auto rate = [&](const CountResult& r) { return n * static_cast<double>(r.steps) / r.seconds; };
+  std::vector<double> single;  // one thread on each CPU, fastest first
+  for (const auto& r : results)
+    if (r.cpu >= 0) single.push_back(rate(r));
+  std::sort(single.begin(), single.end(), std::greater<>());
+  double mean = 0.0;
+  for (const double r : single) mean += r / static_cast<double>(single.size());
+  nlohmann::json line = nlohmann::json::array();
+  std::printf("%-16s %12s %16s %16s %11s\n", "", "M p-steps/s", "x 1 (mean CPU)", "x 1 (fastest)", "efficiency");
+  for (const auto& r : results) {
+    nlohmann::json row{{"threads", r.threads}, {"particle_steps_per_second", rate(r)}};
+    const std::string name = r.cpu >= 0 ? "1 thread, CPU " + std::to_string(r.cpu) : std::to_string(r.threads) + " threads";
+    std::printf("%-16s %12.2f", name.c_str(), rate(r) / 1e6);
+    if (r.cpu >= 0) {
+      row["cpu"] = r.cpu;
+    } else {
+      double best = 0.0;  // the sum of as many CPUs' rates as there are threads, fastest first
+      for (std::size_t c = 0; c < std::min(single.size(), static_cast<std::size_t>(r.threads)); ++c) best += single[c];
+      row["speedup_mean_cpu"] = rate(r) / mean;
+      row["speedup_fastest_cpu"] = rate(r) / single.front();
+      row["efficiency"] = rate(r) / best;
+      std::printf(" %16.3f %16.3f %11.3f", rate(r) / mean, rate(r) / single.front(), rate(r) / best);
+    }
+    std::printf("\n");
+    line.push_back(row);
+  }
+  std::printf("%s\n", line.dump().c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  CLI::App app{"Thread scaling of a scene: chunks of steps taking turns at each thread count"};
+  app.add_option("scene", o.scene, "generic scene file (TOML)")->required();
+  app.add_option("--threads", o.threads, "thread counts, comma-separated, to compare with one thread on each CPU")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 1 << 30));
+  app.add_option("--chunk", o.chunk, "steps per turn")->check(CLI::Range(1, 1 << 30));
+  app.add_option("--steps", o.steps, "timed steps at each thread count (default: the scene's time.steps)")
+      ->check(CLI::Range(1, 1 << 30));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int status = app.exit(e);
+    return status == 0 ? 0 : 2;
+  }
+  try {
+    return run(o);
+  } catch (const InputError& e) {
+    std::cerr << "bench_scene_threads: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "bench_scene_threads: " << e.what() << "\n";
+    return 1;
+  }
+}
