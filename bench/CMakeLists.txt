@@ -12,3 +12,15 @@ if(TARGET interphase_cli)
   add_executable(bench_scene_threads scene_threads.cpp)
   target_link_libraries(bench_scene_threads PRIVATE interphase_cli interphase_project_flags)
 endif()
+if(TARGET bench_scene_threads AND INTERPHASE_BUILD_TESTS)
+  # Smoke tests (no timing asserted): it runs a generic scene and prints its JSON line, and it
+  # refuses an interface shear scene with a message.
+  add_test(NAME bench_scene_threads_smoke
+           COMMAND bench_scene_threads "${PROJECT_SOURCE_DIR}/tools/scenes/settling.toml" --steps 20 --chunk 10)
+  set_tests_properties(bench_scene_threads_smoke PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"efficiency\":[0-9.e+-]+,\"particle_steps_per_second\":[0-9.e+-]+,\"speedup_fastest_cpu\"")
+  add_test(NAME bench_scene_threads_refuses_shear
+           COMMAND bench_scene_threads "${PROJECT_SOURCE_DIR}/tools/scenes/demo.toml")
+  set_tests_properties(bench_scene_threads_refuses_shear PROPERTIES
+    PASS_REGULAR_EXPRESSION "demo.toml: an interface shear scene prepares its sample first")
+endif()

@@ -105,6 +105,9 @@ std::vector<CountResult> measure(const scene::SceneSpec& spec, const Options& o)
   pin_calling_thread(cpus);
   std::printf("%zu particles, %s, chunks of %lld steps taking turns, %lld steps at each count\n", world.size(),
               Model::describe().c_str(), static_cast<long long>(o.chunk), static_cast<long long>(results.front().steps));
+  if (world.size() < parallel_threshold && world.neighbours().size() < parallel_threshold)
+    std::printf("note: below %zu particles and pairs the engine keeps its loops on one thread: every count runs one\n",
+                parallel_threshold);
   return results;
 }
 
