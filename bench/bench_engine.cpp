@@ -57,6 +57,10 @@ void full_step(benchmark::State& state) {
   state.counters["threads"] = threads;
   state.counters["pairs_per_particle"] = static_cast<double>(w.neighbours().size()) / static_cast<double>(w.size());
   state.counters["bytes_per_particle"] = static_cast<double>(w.bytes()) / static_cast<double>(w.size());
+  // After a rebuild with live springs, so that the buffers carrying them across are full.
+  w.refresh_neighbours();
+  state.counters["footprint_bytes_per_particle"] =
+      static_cast<double>(w.footprint_bytes()) / static_cast<double>(w.size());
   state.counters["rebuilds"] = static_cast<double>(w.statistics().neighbour_rebuilds);
 }
 

@@ -40,7 +40,9 @@ def main() -> int:
         seconds = b["real_time"] * {"us": 1e-6, "ms": 1e-3, "ns": 1e-9, "s": 1.0}[b["time_unit"]]
         rows.append({"particles": n, "step_ms": 1e3 * seconds, "ns_per_particle_step": 1e9 * seconds / n,
                      "million_particle_steps_per_s": b["items_per_second"] / 1e6,
-                     "bytes_per_particle": b["bytes_per_particle"], "pairs_per_particle": b["pairs_per_particle"]})
+                     "bytes_per_particle": b["bytes_per_particle"],
+                     "footprint_bytes_per_particle": b["footprint_bytes_per_particle"],
+                     "pairs_per_particle": b["pairs_per_particle"]})
     rows.sort(key=lambda r: r["particles"])
     with open(os.path.join(args.out, "scaling.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
@@ -49,11 +51,13 @@ def main() -> int:
     ctx = report["context"]
     print(f"host {ctx.get('host_name', '?')}, {ctx.get('num_cpus', '?')} CPUs at {ctx.get('mhz_per_cpu', '?')} MHz, "
           f"load {ctx.get('load_avg', '?')}; one thread\n")
-    print("| particles | ms per step | ns per particle-step | M particle-steps/s | bytes per particle |")
-    print("|---:|---:|---:|---:|---:|")
+    print("| particles | ms per step | ns per particle-step | M particle-steps/s | state bytes per particle "
+          "| with scratch |")
+    print("|---:|---:|---:|---:|---:|---:|")
     for r in rows:
         print(f"| {r['particles']:,} | {r['step_ms']:.3g} | {r['ns_per_particle_step']:.1f} | "
-              f"{r['million_particle_steps_per_s']:.1f} | {r['bytes_per_particle']:.0f} |")
+              f"{r['million_particle_steps_per_s']:.1f} | {r['bytes_per_particle']:.1f} | "
+              f"{r['footprint_bytes_per_particle']:.1f} |")
     first, last = rows[0], rows[-1]
     print(f"\ncost per particle-step at {last['particles']:,} is {last['ns_per_particle_step'] / first['ns_per_particle_step']:.2f} "
           f"times that at {first['particles']:,}")

@@ -72,6 +72,10 @@ class CellList {
   [[nodiscard]] std::int32_t cell_of(std::size_t k) const noexcept { return cell_of_[k]; }
   /// All points sorted by cell: the permutation that reorders particles for locality.
   [[nodiscard]] std::span<const std::int32_t> order() const noexcept { return order_; }
+  /// Bytes held.
+  [[nodiscard]] std::size_t bytes() const noexcept {
+    return (cell_of_.capacity() + offsets_.capacity() + cursor_.capacity() + order_.capacity()) * sizeof(std::int32_t);
+  }
 
  private:
   double x0_ = 0.0, y0_ = 0.0, cell_ = 1.0;

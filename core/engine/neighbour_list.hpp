@@ -106,6 +106,14 @@ class NeighbourList {
     a(tag_at_build_);
   }
 
+  /// Bytes of what build() keeps between rebuilds as scratch: the springs saved across one,
+  /// each thread's pairs, a cursor.
+  [[nodiscard]] std::size_t scratch_bytes() const noexcept {
+    std::size_t b = saved_.capacity() * sizeof(SavedSpring) + (saved_offsets_.capacity() + cursor_.capacity()) * sizeof(std::int32_t);
+    for (const auto& s : scratch_) b += s.capacity() * sizeof(s[0]);
+    return b;
+  }
+
   /// Bytes held (pairs, springs, offsets).
   [[nodiscard]] std::size_t bytes() const noexcept {
     return i_.bytes() + j_.bytes() + spring_t_.bytes() + spring_r_.bytes() +

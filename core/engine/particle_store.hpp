@@ -115,6 +115,7 @@ class ParticleStore<FieldList<Fields...>> {
   /// Bytes held by all fields, padding included.
   [[nodiscard]] std::size_t bytes() const noexcept { return (array<Fields>().bytes() + ... + 0); }
 
+
  private:
   template <class F>
   AlignedVector<typename F::type>& array() noexcept {
@@ -133,18 +134,14 @@ class ParticleStore<FieldList<Fields...>> {
   template <class F>
   void permute_one(std::span<const std::int32_t> order) {
     auto& a = array<F>();
-    scratch_resize<typename F::type>(a.size());
-    auto& tmp = std::get<AlignedVector<typename F::type>>(scratch_);
+    // Scratch for this call only: a reorder comes every few rebuilds, and a buffer kept for it
+    // would add 24 bytes a particle to the footprint.
+    AlignedVector<typename F::type> tmp(a.size());
     for (std::size_t k = 0; k < order.size(); ++k) tmp[k] = a[static_cast<std::size_t>(order[k])];
-    for (std::size_t k = 0; k < order.size(); ++k) a[k] = tmp[k];
-  }
-  template <class T>
-  void scratch_resize(std::size_t n) {
-    std::get<AlignedVector<T>>(scratch_).resize(n);
+    a.swap(tmp);
   }
 
   std::tuple<AlignedVector<typename Fields::type>...> arrays_;
-  std::tuple<AlignedVector<double>, AlignedVector<float>, AlignedVector<std::int32_t>, AlignedVector<std::int64_t>> scratch_;
   std::size_t size_ = 0;
 };
 

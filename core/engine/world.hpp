@@ -311,10 +311,24 @@ class World {
     return index_of_tag_[static_cast<std::size_t>(tag)];
   }
 
-  /// Bytes held by particles, neighbour list and per-pair results.
+  /// Bytes of the state: particles, neighbour list with its springs, per-pair results.
   [[nodiscard]] std::size_t bytes() const noexcept {
     return store_.bytes() + neighbours_.bytes() + pair_fx_.bytes() + pair_fy_.bytes() + pair_ti_.bytes() +
            pair_tj_.bytes() + index_of_tag_.capacity() * sizeof(std::int32_t);
+  }
+
+  /// Everything the world holds: bytes() and the scratch kept between steps and rebuilds
+  /// (cell list, the buffers that carry springs across a rebuild, wall candidates and
+  /// contacts), reused rather than allocated afresh at every rebuild.
+  [[nodiscard]] std::size_t footprint_bytes() const noexcept {
+    const auto capacity_bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+    std::size_t b = bytes() + cells_.bytes() + neighbours_.scratch_bytes() +
+                    capacity_bytes(wall_candidate_particles_) + capacity_bytes(wall_candidate_offsets_) +
+                    capacity_bytes(wall_candidates_) + capacity_bytes(wall_contacts_) +
+                    capacity_bytes(previous_wall_contacts_) + capacity_bytes(claimed_);
+    for (const auto& s : wall_scratch_)
+      b += capacity_bytes(s.contacts) + capacity_bytes(s.forces) + capacity_bytes(s.found);
+    return b;
   }
 
   [[nodiscard]] EnergyReport energy() const {

@@ -221,6 +221,7 @@ int run_with(const scene::SceneSpec& spec, const RunOptions& options) {
   j["final_elastic_energy_j"] = e.elastic_normal + e.elastic_tangential;
   j["final_max_overlap_ratio"] = world.max_overlap_ratio();
   j["memory_bytes"] = world.bytes();
+  j["memory_footprint_bytes"] = world.footprint_bytes();
   io::write_file_atomically(out / "summary.json", j.dump(2) + "\n");
   return 0;
 }
