@@ -57,10 +57,11 @@ void full_step(benchmark::State& state) {
   state.counters["threads"] = threads;
   state.counters["pairs_per_particle"] = static_cast<double>(w.neighbours().size()) / static_cast<double>(w.size());
   state.counters["bytes_per_particle"] = static_cast<double>(w.bytes()) / static_cast<double>(w.size());
-  // After a rebuild with live springs, so that the buffers carrying them across are full.
-  w.refresh_neighbours();
+  // Between rebuilds, and the peak of a rebuild with live springs (its carrying buffers full).
   state.counters["footprint_bytes_per_particle"] =
       static_cast<double>(w.footprint_bytes()) / static_cast<double>(w.size());
+  w.refresh_neighbours();
+  state.counters["peak_bytes_per_particle"] = static_cast<double>(w.peak_footprint_bytes()) / static_cast<double>(w.size());
   state.counters["rebuilds"] = static_cast<double>(w.statistics().neighbour_rebuilds);
 }
 

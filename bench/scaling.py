@@ -42,6 +42,7 @@ def main() -> int:
                      "million_particle_steps_per_s": b["items_per_second"] / 1e6,
                      "bytes_per_particle": b["bytes_per_particle"],
                      "footprint_bytes_per_particle": b["footprint_bytes_per_particle"],
+                     "peak_bytes_per_particle": b["peak_bytes_per_particle"],
                      "pairs_per_particle": b["pairs_per_particle"]})
     rows.sort(key=lambda r: r["particles"])
     with open(os.path.join(args.out, "scaling.csv"), "w", newline="") as f:
@@ -51,13 +52,13 @@ def main() -> int:
     ctx = report["context"]
     print(f"host {ctx.get('host_name', '?')}, {ctx.get('num_cpus', '?')} CPUs at {ctx.get('mhz_per_cpu', '?')} MHz, "
           f"load {ctx.get('load_avg', '?')}; one thread\n")
-    print("| particles | ms per step | ns per particle-step | M particle-steps/s | state bytes per particle "
-          "| with scratch |")
-    print("|---:|---:|---:|---:|---:|---:|")
+    print("| particles | ms per step | ns per particle-step | M particle-steps/s | bytes per particle: state "
+          "| all, between rebuilds | all, peak of a rebuild |")
+    print("|---:|---:|---:|---:|---:|---:|---:|")
     for r in rows:
         print(f"| {r['particles']:,} | {r['step_ms']:.3g} | {r['ns_per_particle_step']:.1f} | "
               f"{r['million_particle_steps_per_s']:.1f} | {r['bytes_per_particle']:.1f} | "
-              f"{r['footprint_bytes_per_particle']:.1f} |")
+              f"{r['footprint_bytes_per_particle']:.1f} | {r['peak_bytes_per_particle']:.1f} |")
     first, last = rows[0], rows[-1]
     print(f"\ncost per particle-step at {last['particles']:,} is {last['ns_per_particle_step'] / first['ns_per_particle_step']:.2f} "
           f"times that at {first['particles']:,}")

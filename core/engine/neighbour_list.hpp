@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 #include <omp.h>
@@ -31,6 +32,7 @@ class NeighbourList {
   void build(const CellList& cells, std::span<const double> x, std::span<const double> y,
              std::span<const double> radius, std::span<const std::int32_t> tag, double skin) {
     const std::size_t n = x.size();
+    const std::size_t previous_pairs = i_.size();
     save_active_springs();
 
     const int threads = std::max(1, omp_get_max_threads());
@@ -42,6 +44,8 @@ class NeighbourList {
       const auto [begin, end] = thread_share(n);
       auto& local = scratch_[static_cast<std::size_t>(t)];
       local.clear();
+      // About as many pairs as last time: one allocation instead of a dozen as the list grows.
+      local.reserve((previous_pairs * (end - begin) / std::max<std::size_t>(n, 1)) * 9 / 8 + 64);
       for (std::size_t a = begin; a < end; ++a) {
         const std::int32_t c = cells.cell_of(a);
         const std::int32_t cx = c % cells.columns(), cy = c / cells.columns();
@@ -106,8 +110,19 @@ class NeighbourList {
     a(tag_at_build_);
   }
 
-  /// Bytes of what build() keeps between rebuilds as scratch: the springs saved across one,
-  /// each thread's pairs, a cursor.
+  /// Frees what only build() needs (the springs saved across it, each thread's new pairs, a
+  /// cursor), so that between rebuilds the list holds its state alone; the next build
+  /// allocates them again, each in one piece.
+  void release_scratch() noexcept {
+    // Swapped with empty vectors: `v = {}` would assign an empty list and keep the capacity.
+    const auto release = [](auto& v) { std::decay_t<decltype(v)>().swap(v); };
+    release(saved_);
+    release(saved_offsets_);
+    release(cursor_);
+    for (auto& s : scratch_) release(s);
+  }
+
+  /// Bytes of what build() holds as scratch until release_scratch().
   [[nodiscard]] std::size_t scratch_bytes() const noexcept {
     std::size_t b = saved_.capacity() * sizeof(SavedSpring) + (saved_offsets_.capacity() + cursor_.capacity()) * sizeof(std::int32_t);
     for (const auto& s : scratch_) b += s.capacity() * sizeof(s[0]);

@@ -317,9 +317,9 @@ class World {
            pair_tj_.bytes() + index_of_tag_.capacity() * sizeof(std::int32_t);
   }
 
-  /// Everything the world holds: bytes() and the scratch kept between steps and rebuilds
-  /// (cell list, the buffers that carry springs across a rebuild, wall candidates and
-  /// contacts), reused rather than allocated afresh at every rebuild.
+  /// Everything the world holds now: bytes() and the rest (wall candidates and contacts, and
+  /// inside a rebuild the cell list and the buffers that carry the springs across it, which
+  /// the rebuild frees when it is done).
   [[nodiscard]] std::size_t footprint_bytes() const noexcept {
     const auto capacity_bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
     std::size_t b = bytes() + cells_.bytes() + neighbours_.scratch_bytes() +
@@ -330,6 +330,9 @@ class World {
       b += capacity_bytes(s.contacts) + capacity_bytes(s.forces) + capacity_bytes(s.found);
     return b;
   }
+
+  /// The largest footprint_bytes() yet, at the end of a rebuild before its scratch was freed.
+  [[nodiscard]] std::size_t peak_footprint_bytes() const noexcept { return std::max(peak_footprint_, footprint_bytes()); }
 
   [[nodiscard]] EnergyReport energy() const {
     EnergyReport e;
@@ -822,6 +825,11 @@ class World {
     for (std::size_t w = 0; w < walls_.size(); ++w) wall_ref_[w] = {walls_[w].displacement_x, walls_[w].displacement_y};
     build_wall_candidates(r_max);
     growth_since_rebuild_ = 0.0;
+    // The cells and the list's build buffers are a third as much again as the state; between
+    // rebuilds nothing needs them (World::footprint_bytes).
+    peak_footprint_ = std::max(peak_footprint_, footprint_bytes());
+    neighbours_.release_scratch();
+    cells_ = CellList{};
   }
 
   /// For every particle, the wall segments within r + skin of it, found through the cells.
@@ -1221,6 +1229,7 @@ class World {
   /// sums, kicks and drift (compute_forces).
   LoadBalance pair_balance_, particle_balance_;
   int team_ = 1;  ///< threads the last compute_forces ran on
+  std::size_t peak_footprint_ = 0;  ///< see peak_footprint_bytes()
 };
 
 }  // namespace interphase

@@ -222,6 +222,7 @@ int run_with(const scene::SceneSpec& spec, const RunOptions& options) {
   j["final_max_overlap_ratio"] = world.max_overlap_ratio();
   j["memory_bytes"] = world.bytes();
   j["memory_footprint_bytes"] = world.footprint_bytes();
+  j["memory_peak_bytes"] = world.peak_footprint_bytes();
   io::write_file_atomically(out / "summary.json", j.dump(2) + "\n");
   return 0;
 }
