@@ -15,7 +15,7 @@ namespace interphase {
 
 /// Where a World cuts [0, n) between its threads, moved every few steps towards equal busy
 /// time. On this project's 2-core virtual machine one core is often 20-40 % slower than the
-/// other for the whole run (and the particles near a serrated wall cost several times the
+/// other for minutes at a time (and the particles near a serrated wall cost several times the
 /// others), so equal shares leave the faster thread waiting at every barrier.
 /// Results do not depend on where the cuts lie (World::compute_forces), only the run time.
 class LoadBalance {

@@ -115,7 +115,6 @@ class ParticleStore<FieldList<Fields...>> {
   /// Bytes held by all fields, padding included.
   [[nodiscard]] std::size_t bytes() const noexcept { return (array<Fields>().bytes() + ... + 0); }
 
-
  private:
   template <class F>
   AlignedVector<typename F::type>& array() noexcept {

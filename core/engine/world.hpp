@@ -825,8 +825,8 @@ class World {
     for (std::size_t w = 0; w < walls_.size(); ++w) wall_ref_[w] = {walls_[w].displacement_x, walls_[w].displacement_y};
     build_wall_candidates(r_max);
     growth_since_rebuild_ = 0.0;
-    // The cells and the list's build buffers are a third as much again as the state; between
-    // rebuilds nothing needs them (World::footprint_bytes).
+    // The cells and the list's build buffers add up to a third to the state; between rebuilds
+    // nothing needs them (footprint_bytes).
     peak_footprint_ = std::max(peak_footprint_, footprint_bytes());
     neighbours_.release_scratch();
     cells_ = CellList{};
@@ -1068,9 +1068,10 @@ class World {
 
   /// Particle-wall contacts: features found among each particle's candidate segments, springs
   /// carried from the previous step (or from the neighbouring feature the particle slid off).
-  /// The particles near walls are shared among the threads (wall_contacts_of); their contacts
-  /// and forces are then joined in particle order, and the walls' sums taken in that order,
-  /// so the result does not depend on the number of threads.
+  /// The particles near walls are shared among the threads (wall_contacts_of); the particles'
+  /// sums read the forces from the threads' scratches in particle order, and the contacts are
+  /// joined and the walls' sums taken in that order (join_wall_contacts), so the result does
+  /// not depend on the number of threads.
   /// This part, before the threads start, clears the sums and readies the previous contacts;
   /// false if there are no walls.
   bool prepare_wall_contacts() {
