@@ -80,6 +80,7 @@ std::vector<CountResult> measure(const scene::SceneSpec& spec, const Options& o)
   world.initialise();
   const std::int64_t steps = o.steps > 0 ? o.steps : (spec.time.steps ? *spec.time.steps : 20000);
   const std::vector<int> cpus = allowed_cpus();
+  if (cpus.empty()) throw std::runtime_error("cannot read which CPUs this process may run on");
   std::vector<CountResult> results;
   for (const int c : cpus) results.push_back({1, c});
   for (const int t : o.threads) results.push_back({t, -1});

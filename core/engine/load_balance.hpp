@@ -62,7 +62,7 @@ class LoadBalance {
       rate[t] = busy_[t].seconds > 0.0 ? width / busy_[t].seconds : 0.0;
       total += rate[t];
     }
-    if (total > 0.0 && std::all_of(rate.begin(), rate.end(), [](double r) { return r > 0.0; })) {
+    if (std::all_of(rate.begin(), rate.end(), [](double r) { return r > 0.0; })) {
       const double floor = min_relative_share / static_cast<double>(team);
       double sum = 0.0;
       for (std::size_t t = 0; t < team; ++t) {

@@ -318,11 +318,11 @@ class World {
   }
 
   /// Everything the world holds now: bytes() and the rest (wall candidates and contacts, and
-  /// inside a rebuild the cell list and the buffers that carry the springs across it, which
-  /// the rebuild frees when it is done).
+  /// inside a rebuild the buffers that carry the springs across it, which the rebuild frees
+  /// when it is done, as it does its cell list).
   [[nodiscard]] std::size_t footprint_bytes() const noexcept {
     const auto capacity_bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-    std::size_t b = bytes() + cells_.bytes() + neighbours_.scratch_bytes() +
+    std::size_t b = bytes() + neighbours_.scratch_bytes() +
                     capacity_bytes(wall_candidate_particles_) + capacity_bytes(wall_candidate_offsets_) +
                     capacity_bytes(wall_candidates_) + capacity_bytes(wall_contacts_) +
                     capacity_bytes(previous_wall_contacts_) + capacity_bytes(claimed_);
@@ -788,20 +788,20 @@ class World {
     const double* r = store_.template data<field::Radius>();
     for (std::size_t k = 0; k < n; ++k) r_max = std::max(r_max, r[k]);
     const double cell = 2.0 * r_max + skin_;
-    auto x = store_.template get<field::X>();
-    auto y = store_.template get<field::Y>();
-    cells_.build(x, y, cell);
+    // Needed only here (for the pairs and the wall candidates): a local, freed when done.
+    CellList cells;
+    cells.build(store_.template get<field::X>(), store_.template get<field::Y>(), cell);
     if (count) ++stats_.neighbour_rebuilds;
     // Reordered on the first build too: particles read from a file in any order would
     // otherwise keep it until the reorder_every-th rebuild, with scattered gathers.
     if (reorder_every_ > 0 && (!count || stats_.neighbour_rebuilds % reorder_every_ == 0)) {
-      store_.permute(cells_.order());
+      store_.permute(cells.order());
       const auto* tag = store_.template data<field::Tag>();
       for (std::size_t k = 0; k < n; ++k) index_of_tag_[static_cast<std::size_t>(tag[k])] = static_cast<std::int32_t>(k);
-      cells_.build(store_.template get<field::X>(), store_.template get<field::Y>(), cell);
+      cells.build(store_.template get<field::X>(), store_.template get<field::Y>(), cell);
       ++stats_.reorders;
     }
-    neighbours_.build(cells_, store_.template get<field::X>(), store_.template get<field::Y>(),
+    neighbours_.build(cells, store_.template get<field::X>(), store_.template get<field::Y>(),
                       store_.template get<field::Radius>(), store_.template get<field::Tag>(), skin_);
     const std::size_t m = neighbours_.size();
     pair_fx_.resize(m);
@@ -823,17 +823,16 @@ class World {
     reference_rounding_ = reference_rounding();
     wall_ref_.resize(walls_.size());
     for (std::size_t w = 0; w < walls_.size(); ++w) wall_ref_[w] = {walls_[w].displacement_x, walls_[w].displacement_y};
-    build_wall_candidates(r_max);
+    build_wall_candidates(cells, r_max);
     growth_since_rebuild_ = 0.0;
     // The cells and the list's build buffers add up to a third to the state; between rebuilds
     // nothing needs them (footprint_bytes).
-    peak_footprint_ = std::max(peak_footprint_, footprint_bytes());
+    peak_footprint_ = std::max(peak_footprint_, footprint_bytes() + cells.bytes());
     neighbours_.release_scratch();
-    cells_ = CellList{};
   }
 
   /// For every particle, the wall segments within r + skin of it, found through the cells.
-  void build_wall_candidates(double r_max) {
+  void build_wall_candidates(const CellList& cells, double r_max) {
     const std::size_t n = size();
     wall_candidate_particles_.clear();
     wall_candidate_offsets_.assign(1, 0);
@@ -841,8 +840,8 @@ class World {
     if (walls_.empty() || n == 0) return;
     // Bin segments into the cells their bounding box (grown by r_max + skin) covers.
     const double grow = r_max + skin_;
-    const std::size_t cells = cells_.cells();
-    std::vector<std::int32_t> seg_count(cells + 1, 0);
+    const std::size_t cell_count = cells.cells();
+    std::vector<std::int32_t> seg_count(cell_count + 1, 0);
     struct SegmentRef {
       std::int32_t wall, segment;
     };
@@ -852,15 +851,15 @@ class World {
       for (std::size_t s = 0; s < wall.segments(); ++s) {
         const double xa = std::min(wall.x[s], wall.x[s + 1]) - grow, xb = std::max(wall.x[s], wall.x[s + 1]) + grow;
         const double ya = std::min(wall.y[s], wall.y[s + 1]) - grow, yb = std::max(wall.y[s], wall.y[s + 1]) + grow;
-        const std::int32_t c0 = std::max(cells_.column(xa), 0), c1 = std::min(cells_.column(xb), cells_.columns() - 1);
-        const std::int32_t r0 = std::max(cells_.row(ya), 0), r1 = std::min(cells_.row(yb), cells_.rows() - 1);
+        const std::int32_t c0 = std::max(cells.column(xa), 0), c1 = std::min(cells.column(xb), cells.columns() - 1);
+        const std::int32_t r0 = std::max(cells.row(ya), 0), r1 = std::min(cells.row(yb), cells.rows() - 1);
         for (std::int32_t row = r0; row <= r1; ++row)
           for (std::int32_t col = c0; col <= c1; ++col)
-            binned.push_back({row * cells_.columns() + col, {static_cast<std::int32_t>(w), static_cast<std::int32_t>(s)}});
+            binned.push_back({row * cells.columns() + col, {static_cast<std::int32_t>(w), static_cast<std::int32_t>(s)}});
       }
     }
     for (const auto& b : binned) ++seg_count[static_cast<std::size_t>(b.first) + 1];
-    for (std::size_t c = 0; c < cells; ++c) seg_count[c + 1] += seg_count[c];
+    for (std::size_t c = 0; c < cell_count; ++c) seg_count[c + 1] += seg_count[c];
     std::vector<SegmentRef> by_cell(binned.size());
     {
       std::vector<std::int32_t> cursor(seg_count.begin(), seg_count.end() - 1);
@@ -870,7 +869,7 @@ class World {
     const double* y = store_.template data<field::Y>();
     const double* r = store_.template data<field::Radius>();
     for (std::size_t k = 0; k < n; ++k) {
-      const auto c = static_cast<std::size_t>(cells_.cell_of(k));
+      const auto c = static_cast<std::size_t>(cells.cell_of(k));
       const std::size_t before = wall_candidates_.size();
       for (std::int32_t q = seg_count[c]; q < seg_count[c + 1]; ++q) {
         const SegmentRef& ref = by_cell[static_cast<std::size_t>(q)];
@@ -1204,7 +1203,6 @@ class World {
   std::int32_t uniform_material_ = -1;  ///< the material all particles share, or -1
   std::vector<Wall> walls_;
   std::vector<std::array<double, 2>> wall_ref_;
-  CellList cells_;
   NeighbourList neighbours_;
   AlignedVector<kernel_real> pair_fx_, pair_fy_, pair_ti_, pair_tj_;  ///< per-pair results
   /// The particles within reach of a wall segment (indices, ascending), and for the q-th of
