@@ -77,6 +77,14 @@ class LoadBalance {
     for (auto& b : busy_) b.seconds = 0.0;
   }
 
+  /// Readies the cuts for a team of `threads`, as the first end_step() of a new team size
+  /// does: a parallel region that calls end_step() from one thread (World::run) calls this
+  /// first, before a barrier, so that end_step() never resizes what the other threads read.
+  void ready_for(int threads) {
+    const auto team = static_cast<std::size_t>(std::max(threads, 1));
+    if (team > 1 && !fixed_ && cuts_.size() != team + 1) reset(team);
+  }
+
   /// The cuts as fractions of the range: thread t takes [fraction(t), fraction(t + 1)).
   [[nodiscard]] const std::vector<double>& fractions() const noexcept { return cuts_; }
 

@@ -177,6 +177,7 @@ class World {
     store_.shrink_to_fit();
     if (skin_ <= 0.0) skin_ = default_skin();
     rebuild(false);
+    begin_wall_contacts();
     compute_forces();
     initialised_ = true;
   }
@@ -188,20 +189,9 @@ class World {
   void step() {
     if (!initialised_) initialise();
     const double max_drift = kick_and_drift(0.5 * dt_, dt_);
-    double wall_drift = 0.0;
-    for (std::size_t w = 0; w < walls_.size(); ++w) {
-      auto& wall = walls_[w];
-      wall.translate(wall.vx * dt_, wall.vy * dt_);
-      const double dx = wall.displacement_x - wall_ref_[w][0], dy = wall.displacement_y - wall_ref_[w][1];
-      wall_drift = std::max(wall_drift, std::sqrt(dx * dx + dy * dy));
-    }
-    if (max_drift + wall_drift + growth_since_rebuild_ > 0.5 * skin_) rebuild(true);
-    compute_forces(0.5 * dt_);
-    pair_balance_.end_step(team_);
-    particle_balance_.end_step(team_);
-    for (const auto& wall : walls_) wall_work_ -= (wall.fx * wall.vx + wall.fy * wall.vy) * dt_;
-    time_ += dt_;
-    ++steps_;
+    const double wall_drift = move_walls();
+    begin_wall_contacts();
+    complete_step(needs_rebuild(max_drift, wall_drift));
   }
 
   /// Rebuilds the neighbour lists now (counted like an automatic rebuild, so the reordering
@@ -221,8 +211,18 @@ class World {
     particle_balance_.set_fractions(std::move(particles), true);
   }
 
+  /// `steps` steps, as many step() calls would make them (bit for bit), with the threads
+  /// kept in one parallel region from one neighbour rebuild to the next.
   void run(std::int64_t steps) {
-    for (std::int64_t s = 0; s < steps; ++s) step();
+    if (!initialised_) initialise();
+    while (steps > 0) {
+      const RegionEnd end = run_between_rebuilds(steps);
+      steps -= end.steps_done;
+      if (end.stale) {
+        complete_step(true);
+        --steps;
+      }
+    }
   }
 
   // ---- checkpoints -------------------------------------------------------------------------
@@ -704,7 +704,13 @@ class World {
       });
       particle_balance_.add_busy(omp_get_wtime() - start);
     }
-    return std::sqrt(std::bit_cast<double>(worst)) + reference_rounding_;
+    return drift_of(worst);
+  }
+
+  /// The largest distance a particle may lie from where it was at the last rebuild, from the
+  /// bits of the largest squared distance of the float reference positions.
+  [[nodiscard]] double drift_of(std::uint64_t squared_bits) const noexcept {
+    return std::sqrt(std::bit_cast<double>(squared_bits)) + reference_rounding_;
   }
 
   /// The arrays a kick reads and writes.
@@ -954,77 +960,216 @@ class World {
     std::size_t scratch_ = 0, q_ = 0;
   };
 
-  /// Forces and torques of the current state on every particle. With `half_kick` > 0 the same
-  /// parallel region also gives them the half kick v += half_kick F / m that ends a step.
+  /// What the force phases read: fixed from one neighbour rebuild to the next.
+  struct ForcePass {
+    std::size_t particles, pairs;
+    PairKernelParticles kernel_particles;
+    PairKernelPairs kernel_pairs;
+    PairKernelResults<kernel_real> out;
+    ParticleMasses masses;
+    bool walls;
+    /// Whether the phases run on more than one thread: forking costs more than it saves below
+    /// parallel_threshold.
+    [[nodiscard]] bool parallel() const noexcept { return std::max(particles, pairs) >= parallel_threshold; }
+  };
+  ForcePass force_pass() {
+    ForcePass f{size(), neighbours_.size(), kernel_particles(), {neighbours_.i(), neighbours_.j(), nullptr, nullptr},
+                {pair_fx_.data(), pair_fy_.data(), nullptr, nullptr}, particle_masses(), !walls_.empty()};
+    if constexpr (Model::has_friction) f.kernel_pairs.spring_t = neighbours_.spring_t();
+    if constexpr (Model::has_rolling) f.kernel_pairs.spring_r = neighbours_.spring_r();
+    if constexpr (Model::needs_rotation) {
+      f.out.torque_i = pair_ti_.data();
+      f.out.torque_j = pair_tj_.data();
+    }
+    return f;
+  }
+  /// Threads a parallel region may get, with a wall scratch and a drift slot for each.
+  int ready_threads() {
+    const int threads = std::max(1, omp_get_max_threads());
+    if (static_cast<int>(wall_scratch_.size()) < threads) wall_scratch_.resize(static_cast<std::size_t>(threads));
+    if (static_cast<int>(drift_slots_.size()) < threads) drift_slots_.resize(static_cast<std::size_t>(threads));
+    return threads;
+  }
+
+  /// Forces and torques of the current state on every particle (begin_wall_contacts() must
+  /// have readied the wall contacts). With `half_kick` > 0 the same parallel region also gives
+  /// them the half kick v += half_kick F / m that ends a step.
   /// One parallel region for the pairs, the walls, the sums and the kick: forking costs 3-12 us
   /// on this project's 2-core virtual machine (a barrier 1.4-4 us), depending on the hour.
   void compute_forces(double half_kick = 0.0) {
-    const std::size_t n = size();
-    const std::size_t m = neighbours_.size();
-    const PairKernelParticles kp = kernel_particles();
-    PairKernelPairs pairs{neighbours_.i(), neighbours_.j(), nullptr, nullptr};
-    if constexpr (Model::has_friction) pairs.spring_t = neighbours_.spring_t();
-    if constexpr (Model::has_rolling) pairs.spring_r = neighbours_.spring_r();
-    PairKernelResults<kernel_real> out{pair_fx_.data(), pair_fy_.data(), nullptr, nullptr};
-    if constexpr (Model::needs_rotation) {
-      out.torque_i = pair_ti_.data();
-      out.torque_j = pair_tj_.data();
-    }
-    // Per-pair work in blocks whose boundaries do not depend on the thread count, so the
-    // vector body and scalar tail see the same pairs and results are bit-identical.
-    constexpr std::size_t block = 256;
-    const bool walls = prepare_wall_contacts();
-    const ParticleMasses masses = particle_masses();
-    const int threads = std::max(1, omp_get_max_threads());
-    if (static_cast<int>(wall_scratch_.size()) < threads) wall_scratch_.resize(static_cast<std::size_t>(threads));
+    const ForcePass f = force_pass();
+    const int threads = ready_threads();
     int team = 1;
     const double fork = omp_get_wtime();
-#pragma omp parallel num_threads(threads) if (std::max(n, m) >= parallel_threshold)
+#pragma omp parallel num_threads(threads) if (f.parallel())
     {
-      // Two cuts, each moved until the threads finish together (load_balance.hpp): one for
-      // the pairs and walls before the barrier (the particles near a serrated wall cost
-      // several times the others), one for the sums and kicks after it and for the next
-      // drift. A thread's pairs are those of the particles in its first share (to whole
-      // blocks); the cuts lie close, so few particles' lines move between the cores' caches
-      // (on this project's VM a line costs 0.24 us to move).
       const int thread = omp_get_thread_num();
-      const IndexRange pair_share = pair_balance_.share(n);
-      const auto first_block = [&](std::size_t a) {
-        return (static_cast<std::size_t>(neighbours_.own_begin(a)) + block - 1) / block;
-      };
-      for (std::size_t b = first_block(pair_share.begin); b < first_block(pair_share.end); ++b)
-        compute_pair_forces(model_, table_, kp, pairs, out, b * block, std::min(m, (b + 1) * block), dt_);
-      if (walls) {
-        // In thread order, so in particle order when read one scratch after the other.
-        WallScratch& local = wall_scratch_[static_cast<std::size_t>(thread)];
-        local.contacts.clear();
-        local.forces.clear();
-        const auto first = std::lower_bound(wall_candidate_particles_.begin(), wall_candidate_particles_.end(),
-                                            static_cast<std::int32_t>(pair_share.begin));
-        const auto last =
-            std::lower_bound(first, wall_candidate_particles_.end(), static_cast<std::int32_t>(pair_share.end));
-        for (auto q = first; q != last; ++q)
-          wall_contacts_of(static_cast<std::size_t>(q - wall_candidate_particles_.begin()), local);
-      }
+      pair_phase(f, thread);
       pair_balance_.add_busy(omp_get_wtime() - fork);  // from the fork: see kick_and_drift
 #pragma omp barrier
       const double start = omp_get_wtime();
-      const int scratches = walls ? omp_get_num_threads() : 0;
-      // Thread 0 joins the wall contacts while the others sum; nothing in this region reads
-      // what the join writes.
-      if (thread == 0) {
-        team = omp_get_num_threads();
-        join_wall_contacts(scratches);
-      }
-      const IndexRange mine = particle_balance_.share(n);
-      with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE {
-        sum_forces(mine, masses, scratches);
-        if (half_kick > 0.0)
-          masses.visit([&](const auto& m) INTERPHASE_ALWAYS_INLINE { this->kick(mine, m, half_kick); });
-      });
+      if (thread == 0) team = omp_get_num_threads();
+      sum_phase(f, thread, half_kick);
       particle_balance_.add_busy(omp_get_wtime() - start);
     }
     team_ = team;
+  }
+
+  /// How run() left its parallel region: after `steps_done` whole steps, and, if `stale`,
+  /// in the middle of the next, drifted and with walls moved, waiting for a rebuild.
+  struct RegionEnd {
+    std::int64_t steps_done;
+    bool stale;
+  };
+
+  /// Up to `steps` steps in one parallel region, left early when a drift calls for a
+  /// neighbour rebuild. Each thread keeps its particles from the sums of one step through the
+  /// kick and drift of the next, so a step needs two barriers (after the drift, as the pairs
+  /// read every position; after the pairs, as the sums read every pair) and no fork: on this
+  /// project's VM a fork and join costs 3.3 us and a barrier 1.4, of a 100-140 us step.
+  /// Every thread takes the rebuild decision from the same numbers, so all leave together.
+  RegionEnd run_between_rebuilds(std::int64_t steps) {
+    const ForcePass f = force_pass();
+    const int threads = ready_threads();
+    const double half = 0.5 * dt_;
+    RegionEnd end{0, false};
+    double wall_drift = 0.0;
+    int team = 1;
+#pragma omp parallel num_threads(threads) if (f.parallel())
+    {
+      const int thread = omp_get_thread_num();
+      const int nt = omp_get_num_threads();
+      if (thread == 0) {
+        team = nt;
+        // The cuts change below only between barriers, where no thread reads them.
+        pair_balance_.ready_for(nt);
+        particle_balance_.ready_for(nt);
+      }
+#pragma omp barrier
+      for (std::int64_t s = 0; s < steps; ++s) {
+        double start = omp_get_wtime();
+        // The particles this thread summed and kicked at the end of the last step.
+        const IndexRange mine = particle_balance_.share(f.particles);
+        drift_slots_[static_cast<std::size_t>(thread)].squared_bits = with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE {
+          return f.masses.visit(
+              [&](const auto& m) INTERPHASE_ALWAYS_INLINE { return kick_and_drift(mine, m, half, dt_); });
+        });
+        particle_balance_.add_busy(omp_get_wtime() - start);
+        if (thread == 0) {
+          wall_drift = move_walls();
+          begin_wall_contacts();
+        }
+#pragma omp barrier
+        std::uint64_t worst = 0;
+        for (int u = 0; u < nt; ++u) worst = std::max(worst, drift_slots_[static_cast<std::size_t>(u)].squared_bits);
+        if (needs_rebuild(drift_of(worst), wall_drift)) {
+          if (thread == 0) end.stale = true;
+          break;
+        }
+        // The last step's particle timings are complete; its sums used the cuts, and this
+        // step's sums, after the next barrier, read them.
+        if (thread == 0 && s > 0) particle_balance_.end_step(nt);
+        start = omp_get_wtime();
+        pair_phase(f, thread);
+        pair_balance_.add_busy(omp_get_wtime() - start);
+#pragma omp barrier
+        start = omp_get_wtime();
+        sum_phase(f, thread, half);
+        particle_balance_.add_busy(omp_get_wtime() - start);
+        if (thread == 0) {
+          // The pair cuts are next read after the next drift's barrier.
+          pair_balance_.end_step(nt);
+          finish_step();
+          end.steps_done = s + 1;
+        }
+      }
+    }
+    team_ = team;
+    if (end.steps_done > 0) particle_balance_.end_step(team);
+    return end;
+  }
+
+  /// Ends a step whose kick, drift and wall motion are done (and the wall contacts begun):
+  /// a neighbour rebuild if `stale`, the forces, the second half kick.
+  void complete_step(bool stale) {
+    if (stale) {
+      rebuild(true);
+      order_previous_wall_contacts();
+    }
+    compute_forces(0.5 * dt_);
+    pair_balance_.end_step(team_);
+    particle_balance_.end_step(team_);
+    finish_step();
+  }
+
+  /// The clock, and the work the moving walls did over the step.
+  void finish_step() noexcept {
+    for (const auto& wall : walls_) wall_work_ -= (wall.fx * wall.vx + wall.fy * wall.vy) * dt_;
+    time_ += dt_;
+    ++steps_;
+  }
+
+  /// Moves the walls by their velocity over a step; returns the farthest any wall now lies
+  /// from where it was at the last neighbour rebuild.
+  double move_walls() noexcept {
+    double farthest = 0.0;
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+      auto& wall = walls_[w];
+      wall.translate(wall.vx * dt_, wall.vy * dt_);
+      const double dx = wall.displacement_x - wall_ref_[w][0], dy = wall.displacement_y - wall_ref_[w][1];
+      farthest = std::max(farthest, std::sqrt(dx * dx + dy * dy));
+    }
+    return farthest;
+  }
+
+  /// Whether the lists may miss a contact: a particle and a wall may have closed half the
+  /// skin each since the last rebuild (and radii grown by `growth_since_rebuild_`).
+  [[nodiscard]] bool needs_rebuild(double particle_drift, double wall_drift) const noexcept {
+    return particle_drift + wall_drift + growth_since_rebuild_ > 0.5 * skin_;
+  }
+
+  /// The calling thread's pair forces and wall contacts, inside a parallel region. A thread's
+  /// pairs are those of the particles in its pair share (to whole blocks); its wall contacts
+  /// those of the same particles, kept in its scratch.
+  INTERPHASE_ALWAYS_INLINE void pair_phase(const ForcePass& f, int thread) {
+    // Per-pair work in blocks whose boundaries do not depend on the thread count, so the
+    // vector body and scalar tail see the same pairs and results are bit-identical.
+    constexpr std::size_t block = 256;
+    // Two cuts, each moved until the threads finish together (load_balance.hpp): one for
+    // the pairs and walls before the barrier (the particles near a serrated wall cost
+    // several times the others), one for the sums and kicks after it and for the next
+    // drift. The cuts lie close, so few particles' lines move between the cores' caches
+    // (on this project's VM a line costs 0.24 us to move).
+    const IndexRange pair_share = pair_balance_.share(f.particles);
+    const auto first_block = [&](std::size_t a) {
+      return (static_cast<std::size_t>(neighbours_.own_begin(a)) + block - 1) / block;
+    };
+    for (std::size_t b = first_block(pair_share.begin); b < first_block(pair_share.end); ++b)
+      compute_pair_forces(model_, table_, f.kernel_particles, f.kernel_pairs, f.out, b * block,
+                          std::min(f.pairs, (b + 1) * block), dt_);
+    if (!f.walls) return;
+    // In thread order, so in particle order when read one scratch after the other.
+    WallScratch& local = wall_scratch_[static_cast<std::size_t>(thread)];
+    local.contacts.clear();
+    local.forces.clear();
+    const auto first = std::lower_bound(wall_candidate_particles_.begin(), wall_candidate_particles_.end(),
+                                        static_cast<std::int32_t>(pair_share.begin));
+    const auto last = std::lower_bound(first, wall_candidate_particles_.end(), static_cast<std::int32_t>(pair_share.end));
+    for (auto q = first; q != last; ++q) wall_contacts_of(static_cast<std::size_t>(q - wall_candidate_particles_.begin()), local);
+  }
+
+  /// After the pair phase's barrier: the calling thread's particles' sums and, if `half_kick`
+  /// > 0, their half kick. Thread 0 first joins the wall contacts while the others sum;
+  /// nothing in the region reads what the join writes.
+  INTERPHASE_ALWAYS_INLINE void sum_phase(const ForcePass& f, int thread, double half_kick) {
+    const int scratches = f.walls ? omp_get_num_threads() : 0;
+    if (thread == 0) join_wall_contacts(scratches);
+    const IndexRange mine = particle_balance_.share(f.particles);
+    with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE {
+      sum_forces(mine, f.masses, scratches);
+      if (half_kick > 0.0)
+        f.masses.visit([&](const auto& m) INTERPHASE_ALWAYS_INLINE { this->kick(mine, m, half_kick); });
+    });
   }
 
   /// Sums the per-pair results and the wall forces onto particles [begin, end), in a fixed
@@ -1071,9 +1216,10 @@ class World {
   /// sums read the forces from the threads' scratches in particle order, and the contacts are
   /// joined and the walls' sums taken in that order (join_wall_contacts), so the result does
   /// not depend on the number of threads.
-  /// This part, before the threads start, clears the sums and readies the previous contacts;
-  /// false if there are no walls.
-  bool prepare_wall_contacts() {
+  /// This part, before the force phases, clears the walls' sums and readies the previous
+  /// contacts. It reads and writes nothing but the walls and their contacts, so one thread may
+  /// run it while the others kick and drift.
+  void begin_wall_contacts() {
     for (auto& w : walls_) {
       w.fx = w.fy = w.torque = 0.0;
       std::fill(w.segment_fx.begin(), w.segment_fx.end(), 0.0);
@@ -1081,16 +1227,19 @@ class World {
     }
     previous_wall_contacts_.swap(wall_contacts_);
     wall_contacts_.clear();
-    if (walls_.empty()) return false;
-    // The previous contacts in the order of their particles' current indices: the order they
-    // were made in, unless the particles were reordered since.
-    const TagOrder by_index{index_of_tag_.data()};
-    if (!std::is_sorted(previous_wall_contacts_.begin(), previous_wall_contacts_.end(), by_index))
-      std::stable_sort(previous_wall_contacts_.begin(), previous_wall_contacts_.end(), by_index);
+    if (walls_.empty()) return;
+    order_previous_wall_contacts();
     claimed_.assign(previous_wall_contacts_.size(), 0);
     centroids_.resize(walls_.size());
     for (std::size_t w = 0; w < walls_.size(); ++w) centroids_[w] = {walls_[w].centroid_x(), walls_[w].centroid_y()};
-    return true;
+  }
+
+  /// The previous contacts in the order of their particles' current indices: the order they
+  /// were made in, unless the particles were reordered since.
+  void order_previous_wall_contacts() {
+    const TagOrder by_index{index_of_tag_.data()};
+    if (!std::is_sorted(previous_wall_contacts_.begin(), previous_wall_contacts_.end(), by_index))
+      std::stable_sort(previous_wall_contacts_.begin(), previous_wall_contacts_.end(), by_index);
   }
 
   /// Joins the first `threads` scratches in thread order (= particle order) and sums onto the
@@ -1227,7 +1376,12 @@ class World {
   /// Where the threads' shares are cut: for the pairs and walls, and for the particles'
   /// sums, kicks and drift (compute_forces).
   LoadBalance pair_balance_, particle_balance_;
-  int team_ = 1;  ///< threads the last compute_forces ran on
+  int team_ = 1;  ///< threads the last force phases ran on
+  /// Each thread's largest squared drift (run_between_rebuilds), on a cache line of its own.
+  struct alignas(64) DriftSlot {
+    std::uint64_t squared_bits = 0;
+  };
+  std::vector<DriftSlot> drift_slots_;
   std::size_t peak_footprint_ = 0;  ///< see peak_footprint_bytes()
 };
 

@@ -259,10 +259,13 @@ TEST_CASE("The load balance moves the cuts until threads of different speeds fin
   CHECK(balance.fractions()[1] == Approx(1.0 / 3.0));
 }
 
-TEST_CASE("One and two threads give bit-identical trajectories, wherever the shares are cut", "[engine][omp]") {
+TEST_CASE("One and two threads give bit-identical trajectories, wherever the shares are cut, stepped or run",
+          "[engine][omp]") {
   // cuts: none (the load balance moves them), or fixed for the pairs and the particles, far
-  // apart, so that threads compute pairs of particles another thread sums.
-  auto run = [](int threads, std::vector<double> pair_cuts = {}, std::vector<double> particle_cuts = {}) {
+  // apart, so that threads compute pairs of particles another thread sums. `stepwise`: by
+  // step() calls instead of run(), which keeps its threads in one region between rebuilds.
+  std::int64_t automatic_rebuilds = 0;
+  auto run = [&](int threads, bool stepwise, std::vector<double> pair_cuts = {}, std::vector<double> particle_cuts = {}) {
     omp_set_num_threads(threads);
     auto w = make_world<FullModel>(quartz(), 0.5, 0.2, 0.5, 0.5);
     // Above parallel_threshold particles and pairs, so that both threads really work.
@@ -275,26 +278,40 @@ TEST_CASE("One and two threads give bit-identical trajectories, wherever the sha
     w.set_gravity(0.0, -9.81);
     w.set_reorder_every(1);
     w.set_time_step(0.2 * w.mode_steps_at_force(w.estimated_working_force()).critical());
+    // A skin small enough that drifts call for a rebuild every 20 steps or so.
+    w.set_skin(6.0 * w.time_step());
     if (!pair_cuts.empty()) w.fix_share_cuts(pair_cuts, particle_cuts);
     // Forced rebuilds with live springs: the parallel build and the spring restore run too.
-    for (int round = 0; round < 10; ++round) {
-      w.run(100);
+    constexpr int rounds = 10;
+    for (int round = 0; round < rounds; ++round) {
+      if (stepwise) {
+        for (int s = 0; s < 100; ++s) w.step();
+      } else {
+        w.run(100);
+      }
       w.refresh_neighbours();
     }
     REQUIRE(w.neighbours().size() >= parallel_threshold);
+    automatic_rebuilds = w.statistics().neighbour_rebuilds - rounds;
     return trajectory_state(w);
   };
   const int saved = omp_get_max_threads();
-  const auto one = run(1);
-  const auto two = run(2);
-  const auto pairs_low = run(2, {0.0, 0.2, 1.0}, {0.0, 0.7, 1.0});
-  const auto pairs_high = run(2, {0.0, 0.9, 1.0}, {0.0, 0.3, 1.0});
-  const auto three = run(3, {0.0, 0.1, 0.5, 1.0}, {0.0, 0.6, 0.65, 1.0});
+  const auto one = run(1, false);
+  const auto two = run(2, false);
+  // run() leaves its region for each rebuild a drift calls for, mid-step: this scene has them.
+  CHECK(automatic_rebuilds >= 5);
+  const auto two_stepwise = run(2, true);
+  const auto pairs_low = run(2, false, {0.0, 0.2, 1.0}, {0.0, 0.7, 1.0});
+  const auto pairs_high = run(2, false, {0.0, 0.9, 1.0}, {0.0, 0.3, 1.0});
+  const auto three = run(3, false, {0.0, 0.1, 0.5, 1.0}, {0.0, 0.6, 0.65, 1.0});
+  const auto three_stepwise = run(3, true, {0.0, 0.1, 0.5, 1.0}, {0.0, 0.6, 0.65, 1.0});
   omp_set_num_threads(saved);
   CHECK(one == two);
+  CHECK(one == two_stepwise);
   CHECK(one == pairs_low);
   CHECK(one == pairs_high);
   CHECK(one == three);
+  CHECK(one == three_stepwise);
 }
 
 TEST_CASE("Every instruction set integrates the same trajectory, with one material or two", "[engine][simd]") {

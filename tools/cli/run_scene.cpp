@@ -150,8 +150,18 @@ int run_with(const scene::SceneSpec& spec, const RunOptions& options) {
   Progress progress(options.progress, total_steps);
   const auto start = std::chrono::steady_clock::now();
   try {
-    for (std::int64_t s = 1; s <= total_steps; ++s) {
-      world.step();
+    // In runs of steps up to the next thing to do (World::run keeps its threads in one
+    // parallel region from one neighbour rebuild to the next, at most health_every steps).
+    const auto next_event = [&](std::int64_t s) {
+      std::int64_t next = total_steps;
+      for (const std::int64_t every : {health_every, monitor_every, spec.output.every, spec.output.snapshot_every})
+        if (every > 0) next = std::min(next, (s / every + 1) * every);
+      return next;
+    };
+    for (std::int64_t s = 0; s < total_steps;) {
+      const std::int64_t next = next_event(s);
+      world.run(next - s);
+      s = next;
       if (s % health_every == 0) check_health();
       if (s % monitor_every == 0) monitor();
       if (s % spec.output.every == 0) write_rows();
