@@ -25,15 +25,45 @@ class NeighbourList {
       : keep_t_(keep_tangential), keep_r_(keep_rolling) {}
   NeighbourList() : NeighbourList(false, false) {}
 
+  /// Keeps the nonzero springs of the current list, by the stable tags of both particles
+  /// (`tag` indexed as the list indexes the particles: before they are reordered), for the
+  /// next build() to carry over.
+  void save_springs(std::span<const std::int32_t> tag) {
+    saved_other_.clear();
+    saved_t_.clear();
+    saved_r_.clear();
+    saved_offsets_.clear();
+    if (!keep_t_ && !keep_r_) return;
+    const auto active = [&](std::size_t k) { return (keep_t_ && spring_t_[k] != 0.0) || (keep_r_ && spring_r_[k] != 0.0); };
+    const auto first_tag = [&](std::size_t k) { return static_cast<std::size_t>(tag[static_cast<std::size_t>(i_[k])]); };
+    // Counted first, then filled: each array allocated once, to its size.
+    const std::size_t tags = tag.size();
+    saved_offsets_.assign(tags + 1, 0);
+    for (std::size_t k = 0; k < i_.size(); ++k)
+      if (active(k)) ++saved_offsets_[first_tag(k) + 1];
+    for (std::size_t a = 0; a < tags; ++a) saved_offsets_[a + 1] += saved_offsets_[a];
+    const auto saved = static_cast<std::size_t>(saved_offsets_[tags]);
+    saved_other_.resize(saved);
+    if (keep_t_) saved_t_.resize(saved);
+    if (keep_r_) saved_r_.resize(saved);
+    cursor_.assign(saved_offsets_.begin(), saved_offsets_.end() - 1);
+    for (std::size_t k = 0; k < i_.size(); ++k) {
+      if (!active(k)) continue;
+      const auto s = static_cast<std::size_t>(cursor_[first_tag(k)]++);
+      saved_other_[s] = tag[static_cast<std::size_t>(j_[k])];
+      if (keep_t_) saved_t_[s] = spring_t_[k];
+      if (keep_r_) saved_r_[s] = spring_r_[k];
+    }
+  }
+
   /// Lists every pair i < j with |x_i - x_j| < r_i + r_j + skin, ordered by i and then by cell.
-  /// `tag` holds each particle's stable tag; springs of pairs that exist before and after are
-  /// carried over (matched by the tags of both particles), the others start at zero.
+  /// `tag` holds each particle's stable tag; the springs save_springs() kept are carried over
+  /// to the pairs of the same two particles, the others start at zero.
   /// The result does not depend on the number of threads.
   void build(const CellList& cells, std::span<const double> x, std::span<const double> y,
              std::span<const double> radius, std::span<const std::int32_t> tag, double skin) {
     const std::size_t n = x.size();
     const std::size_t previous_pairs = i_.size();
-    save_active_springs();
 
     const int threads = std::max(1, omp_get_max_threads());
     if (static_cast<int>(scratch_.size()) < threads) scratch_.resize(static_cast<std::size_t>(threads));
@@ -75,7 +105,6 @@ class NeighbourList {
         j_[start + k] = local[k][1];
       }
     }
-    tag_at_build_.assign(tag.begin(), tag.end());
     build_offsets(n);
     restore_springs(tag);
   }
@@ -107,40 +136,38 @@ class NeighbourList {
     a(own_offsets_);
     a(rev_offsets_);
     a(rev_pairs_);
-    a(tag_at_build_);
   }
 
-  /// Frees what only build() needs (the springs saved across it, each thread's new pairs, a
-  /// cursor), so that between rebuilds the list holds its state alone; the next build
-  /// allocates them again, each in one piece.
+  /// Frees what only save_springs() and build() need (the saved springs, each thread's new
+  /// pairs, a cursor), so that between rebuilds the list holds its state alone; the next
+  /// rebuild allocates them again, each in one piece.
   void release_scratch() noexcept {
     // Swapped with empty vectors: `v = {}` would assign an empty list and keep the capacity.
     const auto release = [](auto& v) { std::decay_t<decltype(v)>().swap(v); };
-    release(saved_);
+    release(saved_other_);
+    release(saved_t_);
+    release(saved_r_);
     release(saved_offsets_);
     release(cursor_);
     for (auto& s : scratch_) release(s);
   }
 
-  /// Bytes of what build() holds as scratch until release_scratch().
+  /// Bytes of what save_springs() and build() hold as scratch until release_scratch().
   [[nodiscard]] std::size_t scratch_bytes() const noexcept {
-    std::size_t b = saved_.capacity() * sizeof(SavedSpring) + (saved_offsets_.capacity() + cursor_.capacity()) * sizeof(std::int32_t);
-    for (const auto& s : scratch_) b += s.capacity() * sizeof(s[0]);
+    const auto capacity_bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+    std::size_t b = capacity_bytes(saved_other_) + capacity_bytes(saved_t_) + capacity_bytes(saved_r_) +
+                    capacity_bytes(saved_offsets_) + capacity_bytes(cursor_);
+    for (const auto& s : scratch_) b += capacity_bytes(s);
     return b;
   }
 
   /// Bytes held (pairs, springs, offsets).
   [[nodiscard]] std::size_t bytes() const noexcept {
     return i_.bytes() + j_.bytes() + spring_t_.bytes() + spring_r_.bytes() +
-           (own_offsets_.capacity() + rev_offsets_.capacity() + rev_pairs_.capacity() + tag_at_build_.capacity()) *
-               sizeof(std::int32_t);
+           (own_offsets_.capacity() + rev_offsets_.capacity() + rev_pairs_.capacity()) * sizeof(std::int32_t);
   }
 
  private:
-  struct SavedSpring {
-    std::int32_t other;  ///< tag of the second particle
-    double t, r;
-  };
 
   void build_offsets(std::size_t n) {
     const std::size_t m = i_.size();
@@ -160,37 +187,13 @@ class NeighbourList {
       rev_pairs_[static_cast<std::size_t>(cursor_[static_cast<std::size_t>(j_[k])]++)] = static_cast<std::int32_t>(k);
   }
 
-  /// Keeps the nonzero springs of the current list, grouped by the tag of their first particle.
-  void save_active_springs() {
-    saved_.clear();
-    saved_offsets_.clear();
-    if (!keep_t_ && !keep_r_) return;
-    const std::size_t tags = tag_at_build_.size();
-    saved_offsets_.assign(tags + 1, 0);
-    std::vector<std::size_t> active;
-    for (std::size_t k = 0; k < i_.size(); ++k) {
-      const double t = keep_t_ ? spring_t_[k] : 0.0, r = keep_r_ ? spring_r_[k] : 0.0;
-      if (t != 0.0 || r != 0.0) {
-        active.push_back(k);
-        ++saved_offsets_[static_cast<std::size_t>(tag_at_build_[static_cast<std::size_t>(i_[k])]) + 1];
-      }
-    }
-    for (std::size_t a = 0; a < tags; ++a) saved_offsets_[a + 1] += saved_offsets_[a];
-    saved_.resize(active.size());
-    cursor_.assign(saved_offsets_.begin(), saved_offsets_.end() - (tags > 0 ? 1 : 0));
-    for (const std::size_t k : active) {
-      const auto ti = static_cast<std::size_t>(tag_at_build_[static_cast<std::size_t>(i_[k])]);
-      saved_[static_cast<std::size_t>(cursor_[ti]++)] = {tag_at_build_[static_cast<std::size_t>(j_[k])],
-                                                          keep_t_ ? spring_t_[k] : 0.0, keep_r_ ? spring_r_[k] : 0.0};
-    }
-  }
-
-  const SavedSpring* find_saved(std::int32_t first, std::int32_t second) const noexcept {
+  /// Where the spring saved for the pair (first, second), by tags in that order, lies; -1 if none.
+  [[nodiscard]] std::ptrdiff_t find_saved(std::int32_t first, std::int32_t second) const noexcept {
     const auto f = static_cast<std::size_t>(first);
-    if (f + 1 >= saved_offsets_.size()) return nullptr;
+    if (f + 1 >= saved_offsets_.size()) return -1;
     for (std::int32_t s = saved_offsets_[f]; s < saved_offsets_[f + 1]; ++s)
-      if (saved_[static_cast<std::size_t>(s)].other == second) return &saved_[static_cast<std::size_t>(s)];
-    return nullptr;
+      if (saved_other_[static_cast<std::size_t>(s)] == second) return s;
+    return -1;
   }
 
   void restore_springs(std::span<const std::int32_t> tag) {
@@ -200,21 +203,21 @@ class NeighbourList {
     if (!keep_t_ && !keep_r_) return;
     std::fill(spring_t_.begin(), spring_t_.end(), 0.0);
     std::fill(spring_r_.begin(), spring_r_.end(), 0.0);
-    if (saved_.empty()) return;
+    if (saved_other_.empty()) return;
 #pragma omp parallel for schedule(static) if (m >= parallel_threshold)
     for (std::size_t k = 0; k < m; ++k) {
       const std::int32_t ta = tag[static_cast<std::size_t>(i_[k])], tb = tag[static_cast<std::size_t>(j_[k])];
       // The tangential spring is the force on j along t = perp(n): swapping i and j flips both
       // n and the force, so it keeps its sign. The rolling spring is the moment on i: it flips.
       double sign = 1.0;
-      const SavedSpring* s = find_saved(ta, tb);
-      if (s == nullptr) {
+      std::ptrdiff_t s = find_saved(ta, tb);
+      if (s < 0) {
         s = find_saved(tb, ta);
         sign = -1.0;
       }
-      if (s == nullptr) continue;
-      if (keep_t_) spring_t_[k] = s->t;
-      if (keep_r_) spring_r_[k] = sign * s->r;
+      if (s < 0) continue;
+      if (keep_t_) spring_t_[k] = saved_t_[static_cast<std::size_t>(s)];
+      if (keep_r_) spring_r_[k] = sign * saved_r_[static_cast<std::size_t>(s)];
     }
   }
 
@@ -222,9 +225,10 @@ class NeighbourList {
   AlignedVector<std::int32_t> i_, j_;
   AlignedVector<double> spring_t_, spring_r_;
   std::vector<std::int32_t> own_offsets_, rev_offsets_, rev_pairs_, cursor_;
-  std::vector<std::int32_t> tag_at_build_;
-  std::vector<SavedSpring> saved_;
-  std::vector<std::int32_t> saved_offsets_;
+  /// The springs save_springs() kept, grouped by the tag of the pair's first particle
+  /// [saved_offsets_[tag], saved_offsets_[tag + 1]): the second particle's tag and the springs.
+  std::vector<std::int32_t> saved_other_, saved_offsets_;
+  std::vector<double> saved_t_, saved_r_;
   std::vector<std::vector<std::array<std::int32_t, 2>>> scratch_;
 };
 

@@ -790,6 +790,13 @@ class World {
 
   void rebuild(bool count) {
     const std::size_t n = size();
+    // The per-pair results are dead until the next force pass writes them all: freed first,
+    // the rebuild's own scratch (the springs carried across it, each thread's new pairs, the
+    // cells) takes their place, and the rebuild's peak stays near the state between rebuilds.
+    const auto release = [](auto& v) { std::decay_t<decltype(v)>().swap(v); };
+    for (auto* v : {&pair_fx_, &pair_fy_, &pair_ti_, &pair_tj_}) release(*v);
+    // By the indices the list holds, before the particles are reordered.
+    neighbours_.save_springs(store_.template get<field::Tag>());
     double r_max = 0.0;
     const double* r = store_.template data<field::Radius>();
     for (std::size_t k = 0; k < n; ++k) r_max = std::max(r_max, r[k]);
@@ -809,13 +816,8 @@ class World {
     }
     neighbours_.build(cells, store_.template get<field::X>(), store_.template get<field::Y>(),
                       store_.template get<field::Radius>(), store_.template get<field::Tag>(), skin_);
-    const std::size_t m = neighbours_.size();
-    pair_fx_.resize(m);
-    pair_fy_.resize(m);
-    if constexpr (Model::needs_rotation) {
-      pair_ti_.resize(m);
-      pair_tj_.resize(m);
-    }
+    peak_footprint_ = std::max(peak_footprint_, footprint_bytes() + cells.bytes());
+    neighbours_.release_scratch();
     // Reference positions for the drift criterion.
     // Kept as floats (kick_and_drift adds their rounding to the drift): 8 bytes a particle.
     float* xr = store_.template data<field::XRef>();
@@ -831,10 +833,15 @@ class World {
     for (std::size_t w = 0; w < walls_.size(); ++w) wall_ref_[w] = {walls_[w].displacement_x, walls_[w].displacement_y};
     build_wall_candidates(cells, r_max);
     growth_since_rebuild_ = 0.0;
-    // The cells and the list's build buffers add up to a third to the state; between rebuilds
-    // nothing needs them (footprint_bytes).
-    peak_footprint_ = std::max(peak_footprint_, footprint_bytes() + cells.bytes());
-    neighbours_.release_scratch();
+    cells = CellList();
+    const std::size_t m = neighbours_.size();
+    pair_fx_.resize(m);
+    pair_fy_.resize(m);
+    if constexpr (Model::needs_rotation) {
+      pair_ti_.resize(m);
+      pair_tj_.resize(m);
+    }
+    peak_footprint_ = std::max(peak_footprint_, footprint_bytes());
   }
 
   /// For every particle, the wall segments within r + skin of it, found through the cells.

@@ -95,6 +95,31 @@ TEST_CASE("Contact springs survive neighbour rebuilds and reorderings", "[engine
   CHECK(worst < 1e-12);
 }
 
+TEST_CASE("A neighbour rebuild holds hardly more memory than the state between rebuilds", "[engine][memory]") {
+  // The rebuild frees the per-pair results (rewritten by the next force pass) before it
+  // allocates its scratch: the springs carried across it, each thread's new pairs, the cells.
+  auto w = make_world<FullModel>(quartz(), 0.5, 0.2, 0.3, 0.3);
+  add_random_packing(w, 60, 40, 0.4995e-3, 0.5e-3, 0.05, 100.0, 7, 0.9995e-3);
+  w.add_wall(Wall::polyline("box", {-0.5e-3, -0.5e-3, 59.6e-3, 59.6e-3}, {60e-3, -0.5e-3, -0.5e-3, 60e-3}, 0));
+  w.set_gravity(0.0, -1000.0);  // loaded contacts, whose springs the rebuild carries
+  w.set_reorder_every(1);
+  w.set_time_step(0.1 * w.mode_steps_at_force(w.estimated_working_force()).critical());
+  for (int round = 0; round < 20; ++round) {
+    w.run(20);
+    w.refresh_neighbours();
+  }
+  std::size_t springs = 0;
+  for (std::size_t k = 0; k < w.neighbours().size(); ++k) springs += w.neighbours().spring_t()[k] != 0.0;
+  REQUIRE(springs > w.size());
+  const double per_particle = double(w.footprint_bytes()) / double(w.size());
+  const double peak_per_particle = double(w.peak_footprint_bytes()) / double(w.size());
+  INFO("between rebuilds " << per_particle << " B a particle, at a rebuild's peak " << peak_per_particle
+                           << "; " << double(w.neighbours().size()) / double(w.size()) << " pairs, "
+                           << double(springs) / double(w.size()) << " springs a particle");
+  CHECK(peak_per_particle <= 1.03 * per_particle);
+  CHECK(per_particle < 300.0);
+}
+
 TEST_CASE("Without walls and gravity, linear and angular momentum are conserved", "[engine][conservation]") {
   auto w = make_world<FullModel>(quartz(), 0.5, 0.2, 0.5, 0.5);
   add_random_packing(w, 12, 12, 0.4995e-3, 0.5e-3, 0.2, 200.0, 11, 0.9995e-3);
