@@ -1166,8 +1166,8 @@ class World {
   }
 
   /// After the pair phase's barrier: the calling thread's particles' sums and, if `half_kick`
-  /// > 0, their half kick. Thread 0 first joins the wall contacts while the others sum;
-  /// nothing in the region reads what the join writes.
+  /// > 0, their half kick. Thread 0 first joins the wall contacts while the others sum; what
+  /// the join writes is read by thread 0 alone until the next barrier.
   INTERPHASE_ALWAYS_INLINE void sum_phase(const ForcePass& f, int thread, double half_kick) {
     const int scratches = f.walls ? omp_get_num_threads() : 0;
     if (thread == 0) join_wall_contacts(scratches);
