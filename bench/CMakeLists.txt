@@ -18,7 +18,7 @@ if(TARGET bench_scene_threads AND INTERPHASE_BUILD_TESTS)
   add_test(NAME bench_scene_threads_smoke
            COMMAND bench_scene_threads "${PROJECT_SOURCE_DIR}/tools/scenes/settling.toml" --steps 20 --chunk 10)
   set_tests_properties(bench_scene_threads_smoke PROPERTIES
-    PASS_REGULAR_EXPRESSION "\"efficiency\":[0-9.e+-]+,\"particle_steps_per_second\":[0-9.e+-]+,\"speedup_fastest_cpu\"")
+    PASS_REGULAR_EXPRESSION "\"efficiency\":[0-9.e+-]+,(\"of_all_cpus_busy\":[0-9.e+-]+,)?\"particle_steps_per_second\":[0-9.e+-]+,\"speedup_fastest_cpu\":[^}]*},{\"all_cpus_busy\":true,\"particle_steps_per_second\":[0-9.e+-]+")
   add_test(NAME bench_scene_threads_refuses_shear
            COMMAND bench_scene_threads "${PROJECT_SOURCE_DIR}/tools/scenes/demo.toml")
   set_tests_properties(bench_scene_threads_refuses_shear PROPERTIES

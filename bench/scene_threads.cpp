@@ -12,7 +12,10 @@
 // one thread pinned to each CPU and of each thread count, and for each count its speed-up
 // against one thread on the mean CPU and on the fastest, and its efficiency (its rate over
 // the sum of the rates of as many CPUs, the fastest first); the same figures as one JSON
-// line. Errors: a message and exit status 2.
+// line. A further configuration takes its turns too: one copy of the world on each CPU at
+// once, one thread each: what the machine gives with every CPU busy (its cores may then run
+// slower, sharing clock limits, caches and memory), against which a thread count as large
+// has its `x all busy`. Errors: a message and exit status 2.
 #include <omp.h>
 #include <pthread.h>
 #include <sched.h>
@@ -28,6 +31,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "interphase/core/error.hpp"
@@ -46,12 +50,15 @@ struct Options {
   std::int64_t steps = 0;  ///< per thread count; 0: the scene's time.steps
 };
 
-/// One configuration's chunks: `threads` threads, or one thread pinned to `cpu` (>= 0).
+/// One configuration's chunks: `threads` threads, or one thread pinned to `cpu` (>= 0), or
+/// (`all_busy`) one thread on each CPU at once, each stepping its own copy of the world.
 struct CountResult {
   int threads = 0;
   int cpu = -1;
-  std::int64_t steps = 0;
+  bool all_busy = false;
+  std::int64_t steps = 0;      ///< steps of one world
   double seconds = 0.0;
+  double particle_steps = 0.0;  ///< of all its worlds
 };
 
 /// The CPUs this process may run on.
@@ -84,23 +91,42 @@ std::vector<CountResult> measure(const scene::SceneSpec& spec, const Options& o)
   std::vector<CountResult> results;
   for (const int c : cpus) results.push_back({1, c});
   for (const int t : o.threads) results.push_back({t, -1});
+  results.push_back({static_cast<int>(cpus.size()), -1, true});
+  // The copies start where the world does and take as many steps, so they cost the same.
+  std::vector<decltype(world)> copies(cpus.size(), world);
+  const auto run_all_busy = [&] {
+    std::vector<std::thread> team;
+    for (std::size_t c = 0; c < cpus.size(); ++c)
+      team.emplace_back([&, c] {
+        pin_calling_thread({cpus[c]});
+        omp_set_num_threads(1);  // this thread's own setting: OpenMP's per-thread ICV
+        copies[c].run(o.chunk);
+      });
+    for (auto& t : team) t.join();
+  };
   // The thread counts' untimed chunks come first, while this thread may use every CPU:
   // OpenMP's threads start now, with that affinity. Then one untimed chunk pinned.
   const auto configure = [&](const CountResult& r) {
     pin_calling_thread(r.cpu >= 0 ? std::vector<int>{r.cpu} : cpus);
     omp_set_num_threads(r.threads);
   };
-  for (auto it = results.rbegin(); it != results.rend(); ++it) {
-    configure(*it);
+  const auto run_chunk = [&](const CountResult& r) {
+    if (r.all_busy) {
+      run_all_busy();
+      return;
+    }
+    configure(r);
     world.run(o.chunk);
-  }
+  };
+  for (auto it = results.rbegin(); it != results.rend(); ++it) run_chunk(*it);
   while (results.front().steps < steps) {
     for (auto& r : results) {
-      configure(r);
       const auto start = std::chrono::steady_clock::now();
-      world.run(o.chunk);
+      run_chunk(r);
       r.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       r.steps += o.chunk;
+      r.particle_steps += static_cast<double>(o.chunk * static_cast<std::int64_t>(world.size())) *
+                          (r.all_busy ? static_cast<double>(copies.size()) : 1.0);
     }
   }
   pin_calling_thread(cpus);
@@ -123,22 +149,30 @@ int run(const Options& o) {
     case scene::ModelBundle::no_rolling: results = measure<NoRollingModel>(spec, o); break;
     case scene::ModelBundle::frictionless: results = measure<FrictionlessModel>(spec, o); break;
   }
-  const double n = static_cast<double>(spec.particles.size());
-  const auto rate = [&](const CountResult& r) { return n * static_cast<double>(r.steps) / r.seconds; };
+  const auto rate = [&](const CountResult& r) { return r.particle_steps / r.seconds; };
   std::vector<double> single;  // one thread on each CPU, fastest first
-  for (const auto& r : results)
+  double all_busy = 0.0;
+  for (const auto& r : results) {
     if (r.cpu >= 0) single.push_back(rate(r));
+    if (r.all_busy) all_busy = rate(r);
+  }
   std::sort(single.begin(), single.end(), std::greater<>());
   double mean = 0.0;
   for (const double r : single) mean += r / static_cast<double>(single.size());
   nlohmann::json line = nlohmann::json::array();
-  std::printf("%-16s %12s %16s %16s %11s\n", "", "M p-steps/s", "x 1 (mean CPU)", "x 1 (fastest)", "efficiency");
+  std::printf("%-22s %12s %16s %16s %11s %11s\n", "", "M p-steps/s", "x 1 (mean CPU)", "x 1 (fastest)", "efficiency",
+              "x all busy");
   for (const auto& r : results) {
     nlohmann::json row{{"threads", r.threads}, {"particle_steps_per_second", rate(r)}};
-    const std::string name = r.cpu >= 0 ? "1 thread, CPU " + std::to_string(r.cpu) : std::to_string(r.threads) + " threads";
-    std::printf("%-16s %12.2f", name.c_str(), rate(r) / 1e6);
+    const std::string name = r.cpu >= 0 ? "1 thread, CPU " + std::to_string(r.cpu)
+                             : r.all_busy ? "1 thread on each CPU" : std::to_string(r.threads) + " threads";
+    std::printf("%-22s %12.2f", name.c_str(), rate(r) / 1e6);
     if (r.cpu >= 0) {
       row["cpu"] = r.cpu;
+    } else if (r.all_busy) {
+      row["all_cpus_busy"] = true;
+      row["speedup_mean_cpu"] = rate(r) / mean;
+      std::printf(" %16.3f", rate(r) / mean);
     } else {
       double best = 0.0;  // the sum of as many CPUs' rates as there are threads, fastest first
       for (std::size_t c = 0; c < std::min(single.size(), static_cast<std::size_t>(r.threads)); ++c) best += single[c];
@@ -146,6 +180,10 @@ int run(const Options& o) {
       row["speedup_fastest_cpu"] = rate(r) / single.front();
       row["efficiency"] = rate(r) / best;
       std::printf(" %16.3f %16.3f %11.3f", rate(r) / mean, rate(r) / single.front(), rate(r) / best);
+      if (static_cast<std::size_t>(r.threads) == single.size()) {
+        row["of_all_cpus_busy"] = rate(r) / all_busy;
+        std::printf(" %11.3f", rate(r) / all_busy);
+      }
     }
     std::printf("\n");
     line.push_back(row);
