@@ -168,7 +168,6 @@ class NeighbourList {
   }
 
  private:
-
   void build_offsets(std::size_t n) {
     const std::size_t m = i_.size();
     own_offsets_.assign(n + 1, 0);

@@ -303,8 +303,8 @@ TEST_CASE("One and two threads give bit-identical trajectories, wherever the sha
     w.set_gravity(0.0, -9.81);
     w.set_reorder_every(1);
     w.set_time_step(0.2 * w.mode_steps_at_force(w.estimated_working_force()).critical());
-    // A skin small enough that drifts call for a rebuild every 20 steps or so.
-    w.set_skin(6.0 * w.time_step());
+    // A skin of 8e-4 radii: the settling grains' drift calls for a rebuild every 20 steps or so.
+    w.set_skin(0.4e-6);
     if (!pair_cuts.empty()) w.fix_share_cuts(pair_cuts, particle_cuts);
     // Forced rebuilds with live springs: the parallel build and the spring restore run too.
     constexpr int rounds = 10;
