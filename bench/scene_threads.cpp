@@ -13,9 +13,10 @@
 // against one thread on the mean CPU and on the fastest, and its efficiency (its rate over
 // the sum of the rates of as many CPUs, the fastest first); the same figures as one JSON
 // line. A further configuration takes its turns too: one copy of the world on each CPU at
-// once, one thread each: what the machine gives with every CPU busy (its cores may then run
-// slower, sharing clock limits, caches and memory), against which a thread count as large
-// has its `x all busy`. Errors: a message and exit status 2.
+// once, one thread each, their rates (each timed on its own CPU) added: what the machine gives
+// with every CPU busy (its cores may then run slower, sharing clock limits, caches and
+// memory), against which a thread count as large has its `x all busy`. Errors: a message and
+// exit status 2.
 #include <omp.h>
 #include <pthread.h>
 #include <sched.h>
@@ -56,9 +57,9 @@ struct CountResult {
   int threads = 0;
   int cpu = -1;
   bool all_busy = false;
-  std::int64_t steps = 0;      ///< steps of one world
+  std::int64_t steps = 0;  ///< of each world
   double seconds = 0.0;
-  double particle_steps = 0.0;  ///< of all its worlds
+  std::vector<double> copy_seconds = {};  ///< all_busy: each copy's own time (the CPUs differ)
 };
 
 /// The CPUs this process may run on.
@@ -92,41 +93,52 @@ std::vector<CountResult> measure(const scene::SceneSpec& spec, const Options& o)
   for (const int c : cpus) results.push_back({1, c});
   for (const int t : o.threads) results.push_back({t, -1});
   results.push_back({static_cast<int>(cpus.size()), -1, true});
-  // The copies start where the world does and take as many steps, so they cost the same.
+  results.back().copy_seconds.assign(cpus.size(), 0.0);
+  // The copies start from the world's state; each advances in its own turns only, so a scene
+  // whose cost changes as it runs is measured a little earlier on them.
   std::vector<decltype(world)> copies(cpus.size(), world);
-  const auto run_all_busy = [&] {
+  // Each copy timed on its own thread: the slowest CPU would otherwise set the rate of all.
+  const auto run_all_busy = [&](std::vector<double>& seconds) {
     std::vector<std::thread> team;
+    std::vector<std::exception_ptr> failed(cpus.size());
     for (std::size_t c = 0; c < cpus.size(); ++c)
       team.emplace_back([&, c] {
-        pin_calling_thread({cpus[c]});
-        omp_set_num_threads(1);  // this thread's own setting: OpenMP's per-thread ICV
-        copies[c].run(o.chunk);
+        try {
+          pin_calling_thread({cpus[c]});
+          omp_set_num_threads(1);  // this thread's own setting: OpenMP's per-thread ICV
+          const auto start = std::chrono::steady_clock::now();
+          copies[c].run(o.chunk);
+          seconds[c] += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        } catch (...) {
+          failed[c] = std::current_exception();
+        }
       });
     for (auto& t : team) t.join();
+    for (const auto& e : failed)
+      if (e) std::rethrow_exception(e);
   };
   // The thread counts' untimed chunks come first, while this thread may use every CPU:
-  // OpenMP's threads start now, with that affinity. Then one untimed chunk pinned.
+  // OpenMP's threads start now, with that affinity; then each CPU's, then the copies'.
   const auto configure = [&](const CountResult& r) {
     pin_calling_thread(r.cpu >= 0 ? std::vector<int>{r.cpu} : cpus);
     omp_set_num_threads(r.threads);
   };
-  const auto run_chunk = [&](const CountResult& r) {
+  const auto run_chunk = [&](CountResult& r, bool timed) {
     if (r.all_busy) {
-      run_all_busy();
+      std::vector<double> untimed(copies.size(), 0.0);
+      run_all_busy(timed ? r.copy_seconds : untimed);
       return;
     }
     configure(r);
     world.run(o.chunk);
   };
-  for (auto it = results.rbegin(); it != results.rend(); ++it) run_chunk(*it);
+  for (auto it = results.rbegin(); it != results.rend(); ++it) run_chunk(*it, false);
   while (results.front().steps < steps) {
     for (auto& r : results) {
       const auto start = std::chrono::steady_clock::now();
-      run_chunk(r);
+      run_chunk(r, true);
       r.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       r.steps += o.chunk;
-      r.particle_steps += static_cast<double>(o.chunk * static_cast<std::int64_t>(world.size())) *
-                          (r.all_busy ? static_cast<double>(copies.size()) : 1.0);
     }
   }
   pin_calling_thread(cpus);
@@ -149,7 +161,15 @@ int run(const Options& o) {
     case scene::ModelBundle::no_rolling: results = measure<NoRollingModel>(spec, o); break;
     case scene::ModelBundle::frictionless: results = measure<FrictionlessModel>(spec, o); break;
   }
-  const auto rate = [&](const CountResult& r) { return r.particle_steps / r.seconds; };
+  const double n = static_cast<double>(spec.particles.size());
+  // All busy: the copies' own rates added.
+  const auto rate = [&](const CountResult& r) {
+    const double particle_steps = n * static_cast<double>(r.steps);
+    if (!r.all_busy) return particle_steps / r.seconds;
+    double sum = 0.0;
+    for (const double s : r.copy_seconds) sum += particle_steps / s;
+    return sum;
+  };
   std::vector<double> single;  // one thread on each CPU, fastest first
   double all_busy = 0.0;
   for (const auto& r : results) {

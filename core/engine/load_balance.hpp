@@ -17,7 +17,7 @@ namespace interphase {
 /// time. On this project's 2-core virtual machine one core is often 20-40 % slower than the
 /// other for minutes at a time (and the particles near a serrated wall cost several times the
 /// others), so equal shares leave the faster thread waiting at every barrier.
-/// Results do not depend on where the cuts lie (World::compute_forces), only the run time.
+/// Results do not depend on where the cuts lie (World::sum_forces), only the run time.
 class LoadBalance {
  public:
   /// Steps between two moves of the cuts: long enough for the timing noise of single steps
@@ -43,7 +43,8 @@ class LoadBalance {
     busy_[static_cast<std::size_t>(omp_get_thread_num())].seconds += seconds;
   }
 
-  /// Called once per step outside the parallel regions, with the team size the step used.
+  /// Called once per step, with the team size the step used: outside the parallel regions,
+  /// or inside by one thread at a point where no other thread reads the cuts (World::run).
   /// Every `window` steps the cuts move halfway to where, at the speeds just measured, the
   /// threads would have finished together.
   void end_step(int threads) {

@@ -9,7 +9,7 @@
 namespace interphase {
 
 /// Below this many particles (or pairs) a loop runs on one thread: forking would cost more
-/// than the work. Results do not depend on it (see World::compute_forces).
+/// than the work. Results do not depend on it (see World::sum_forces).
 inline constexpr std::size_t parallel_threshold = 4096;
 
 /// A contiguous part [begin, end) of [0, n).

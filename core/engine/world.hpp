@@ -214,6 +214,7 @@ class World {
   /// `steps` steps, as many step() calls would make them (bit for bit), with the threads
   /// kept in one parallel region from one neighbour rebuild to the next.
   void run(std::int64_t steps) {
+    if (steps <= 0) return;
     if (!initialised_) initialise();
     while (steps > 0) {
       const RegionEnd end = run_between_rebuilds(steps);
@@ -689,7 +690,7 @@ class World {
   /// The first half of a velocity-Verlet step in one pass over the particles: half kick
   /// (v += h F / m, omega += h T / I) and drift by `dt` (x += dt v, rotation += dt omega).
   /// Returns the largest distance any particle may now lie from where it was at the last
-  /// neighbour rebuild. (The second half kick ends compute_forces.)
+  /// neighbour rebuild. (The second half kick ends the sum phase, sum_phase.)
   double kick_and_drift(double h, double dt) {
     const std::size_t n = size();
     const ParticleMasses masses = particle_masses();
@@ -789,12 +790,25 @@ class World {
   // ---- neighbours --------------------------------------------------------------------------
 
   void rebuild(bool count) {
-    const std::size_t n = size();
     // The per-pair results are dead until the next force pass writes them all: freed first,
     // the rebuild's own scratch (the springs carried across it, each thread's new pairs, the
     // cells) takes their place, and the rebuild's peak stays near the state between rebuilds.
     const auto release = [](auto& v) { std::decay_t<decltype(v)>().swap(v); };
     for (auto* v : {&pair_fx_, &pair_fy_, &pair_ti_, &pair_tj_}) release(*v);
+    try {
+      rebuild_lists(count);
+    } catch (...) {
+      size_pair_results();  // an allocation failed: the results still match whichever list is left
+      throw;
+    }
+    size_pair_results();
+    peak_footprint_ = std::max(peak_footprint_, footprint_bytes());
+  }
+
+  /// Everything of a rebuild but the per-pair results: neighbour list, reordering, reference
+  /// positions, wall candidates. Its cell list is freed when it returns.
+  void rebuild_lists(bool count) {
+    const std::size_t n = size();
     // By the indices the list holds, before the particles are reordered.
     neighbours_.save_springs(store_.template get<field::Tag>());
     double r_max = 0.0;
@@ -833,7 +847,10 @@ class World {
     for (std::size_t w = 0; w < walls_.size(); ++w) wall_ref_[w] = {walls_[w].displacement_x, walls_[w].displacement_y};
     build_wall_candidates(cells, r_max);
     growth_since_rebuild_ = 0.0;
-    cells = CellList();
+  }
+
+  /// The per-pair results sized to the list (their values are the next force pass's).
+  void size_pair_results() {
     const std::size_t m = neighbours_.size();
     pair_fx_.resize(m);
     pair_fy_.resize(m);
@@ -841,7 +858,6 @@ class World {
       pair_ti_.resize(m);
       pair_tj_.resize(m);
     }
-    peak_footprint_ = std::max(peak_footprint_, footprint_bytes());
   }
 
   /// For every particle, the wall segments within r + skin of it, found through the cells.
@@ -1225,7 +1241,8 @@ class World {
   /// not depend on the number of threads.
   /// This part, before the force phases, clears the walls' sums and readies the previous
   /// contacts. It reads and writes nothing but the walls and their contacts, so one thread may
-  /// run it while the others kick and drift.
+  /// run it while the others kick and drift, or finish the previous step's sums (which read
+  /// only the threads' wall scratches).
   void begin_wall_contacts() {
     for (auto& w : walls_) {
       w.fx = w.fy = w.torque = 0.0;
@@ -1381,7 +1398,7 @@ class World {
   bool initialised_ = false;
   WorldStatistics stats_;
   /// Where the threads' shares are cut: for the pairs and walls, and for the particles'
-  /// sums, kicks and drift (compute_forces).
+  /// sums, kicks and drift (pair_phase, sum_phase, run_between_rebuilds).
   LoadBalance pair_balance_, particle_balance_;
   int team_ = 1;  ///< threads the last force phases ran on
   /// Each thread's largest squared drift (run_between_rebuilds), on a cache line of its own.
