@@ -123,20 +123,20 @@ std::vector<CountResult> measure(const scene::SceneSpec& spec, const Options& o)
     pin_calling_thread(r.cpu >= 0 ? std::vector<int>{r.cpu} : cpus);
     omp_set_num_threads(r.threads);
   };
-  const auto run_chunk = [&](CountResult& r, bool timed) {
+  const auto run_chunk = [&](CountResult& r) {
     if (r.all_busy) {
-      std::vector<double> untimed(copies.size(), 0.0);
-      run_all_busy(timed ? r.copy_seconds : untimed);
+      run_all_busy(r.copy_seconds);
       return;
     }
     configure(r);
     world.run(o.chunk);
   };
-  for (auto it = results.rbegin(); it != results.rend(); ++it) run_chunk(*it, false);
+  for (auto it = results.rbegin(); it != results.rend(); ++it) run_chunk(*it);
+  results.back().copy_seconds.assign(cpus.size(), 0.0);  // the untimed chunks' times
   while (results.front().steps < steps) {
     for (auto& r : results) {
       const auto start = std::chrono::steady_clock::now();
-      run_chunk(r, true);
+      run_chunk(r);
       r.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       r.steps += o.chunk;
     }

@@ -124,4 +124,16 @@ class AlignedVector {
   std::size_t capacity_ = 0;
 };
 
+/// Bytes a vector (std::vector or AlignedVector) holds, its spare capacity included.
+template <class Vector>
+[[nodiscard]] std::size_t capacity_bytes(const Vector& v) noexcept {
+  return v.capacity() * sizeof(typename Vector::value_type);
+}
+
+/// Empties a vector and gives its storage back: `v = {}` or clear() would keep the capacity.
+template <class Vector>
+void release_storage(Vector& v) noexcept {
+  Vector().swap(v);
+}
+
 }  // namespace interphase

@@ -7,7 +7,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
-#include <type_traits>
 #include <vector>
 
 #include <omp.h>
@@ -142,19 +141,16 @@ class NeighbourList {
   /// pairs, a cursor), so that between rebuilds the list holds its state alone; the next
   /// rebuild allocates them again, each in one piece.
   void release_scratch() noexcept {
-    // Swapped with empty vectors: `v = {}` would assign an empty list and keep the capacity.
-    const auto release = [](auto& v) { std::decay_t<decltype(v)>().swap(v); };
-    release(saved_other_);
-    release(saved_t_);
-    release(saved_r_);
-    release(saved_offsets_);
-    release(cursor_);
-    for (auto& s : scratch_) release(s);
+    release_storage(saved_other_);
+    release_storage(saved_t_);
+    release_storage(saved_r_);
+    release_storage(saved_offsets_);
+    release_storage(cursor_);
+    for (auto& s : scratch_) release_storage(s);
   }
 
   /// Bytes of what save_springs() and build() hold as scratch until release_scratch().
   [[nodiscard]] std::size_t scratch_bytes() const noexcept {
-    const auto capacity_bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
     std::size_t b = capacity_bytes(saved_other_) + capacity_bytes(saved_t_) + capacity_bytes(saved_r_) +
                     capacity_bytes(saved_offsets_) + capacity_bytes(cursor_);
     for (const auto& s : scratch_) b += capacity_bytes(s);

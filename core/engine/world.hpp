@@ -322,7 +322,6 @@ class World {
   /// inside a rebuild the buffers that carry the springs across it, which the rebuild frees
   /// when it is done, as it does its cell list).
   [[nodiscard]] std::size_t footprint_bytes() const noexcept {
-    const auto capacity_bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
     std::size_t b = bytes() + neighbours_.scratch_bytes() +
                     capacity_bytes(wall_candidate_particles_) + capacity_bytes(wall_candidate_offsets_) +
                     capacity_bytes(wall_candidates_) + capacity_bytes(wall_contacts_) +
@@ -332,7 +331,8 @@ class World {
     return b;
   }
 
-  /// The largest footprint_bytes() yet, at the end of a rebuild before its scratch was freed.
+  /// The largest footprint_bytes() yet: the most a rebuild held (its list built, with the
+  /// springs carried across it, each thread's new pairs and the cells), or the state after.
   [[nodiscard]] std::size_t peak_footprint_bytes() const noexcept { return std::max(peak_footprint_, footprint_bytes()); }
 
   [[nodiscard]] EnergyReport energy() const {
@@ -699,13 +699,18 @@ class World {
     const double start = omp_get_wtime();
 #pragma omp parallel reduction(max : worst) if (n >= parallel_threshold)
     {
-      const IndexRange share = particle_balance_.share(n);
-      worst = with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE {
-        return masses.visit([&](const auto& m) INTERPHASE_ALWAYS_INLINE { return kick_and_drift(share, m, h, dt); });
-      });
+      worst = kick_and_drift(particle_balance_.share(n), masses, h, dt);
       particle_balance_.add_busy(omp_get_wtime() - start);
     }
     return drift_of(worst);
+  }
+
+  /// kick_and_drift of particles [begin, end) with the instruction set and the mass model
+  /// chosen at run time; the bits of the largest squared drift (see the loop below).
+  std::uint64_t kick_and_drift(IndexRange share, const ParticleMasses& masses, double h, double dt) {
+    return with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE {
+      return masses.visit([&](const auto& m) INTERPHASE_ALWAYS_INLINE { return kick_and_drift(share, m, h, dt); });
+    });
   }
 
   /// The largest distance a particle may lie from where it was at the last rebuild, from the
@@ -793,8 +798,7 @@ class World {
     // The per-pair results are dead until the next force pass writes them all: freed first,
     // the rebuild's own scratch (the springs carried across it, each thread's new pairs, the
     // cells) takes their place, and the rebuild's peak stays near the state between rebuilds.
-    const auto release = [](auto& v) { std::decay_t<decltype(v)>().swap(v); };
-    for (auto* v : {&pair_fx_, &pair_fy_, &pair_ti_, &pair_tj_}) release(*v);
+    for (auto* v : {&pair_fx_, &pair_fy_, &pair_ti_, &pair_tj_}) release_storage(*v);
     try {
       rebuild_lists(count);
     } catch (...) {
@@ -1073,10 +1077,7 @@ class World {
         double start = omp_get_wtime();
         // The particles this thread summed and kicked at the end of the last step.
         const IndexRange mine = particle_balance_.share(f.particles);
-        drift_slots_[static_cast<std::size_t>(thread)].squared_bits = with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE {
-          return f.masses.visit(
-              [&](const auto& m) INTERPHASE_ALWAYS_INLINE { return kick_and_drift(mine, m, half, dt_); });
-        });
+        drift_slots_[static_cast<std::size_t>(thread)].squared_bits = kick_and_drift(mine, f.masses, half, dt_);
         particle_balance_.add_busy(omp_get_wtime() - start);
         if (thread == 0) {
           wall_drift = move_walls();
