@@ -31,6 +31,7 @@
 #include "particle_store.hpp"
 #include "precision.hpp"
 #include "state_archive.hpp"
+#include "team_sync.hpp"
 #include "time_step.hpp"
 #include "wall.hpp"
 
@@ -204,8 +205,9 @@ class World {
 
   /// Fixes where the threads' shares are cut (fractions of the particles, from 0 to 1, one
   /// more than the threads): `pairs` for the pair and wall forces, `particles` for the sums,
-  /// kicks and drift. Results do not depend on the cuts; by default they move until the
-  /// threads finish together (load_balance.hpp). Empty vectors: back to that.
+  /// kicks and drift of step(); run() cuts all of a step at `pairs`. Results do not depend on
+  /// the cuts; by default they move until the threads finish together (load_balance.hpp).
+  /// Empty vectors: back to that.
   void fix_share_cuts(std::vector<double> pairs, std::vector<double> particles) {
     pair_balance_.set_fractions(std::move(pairs), true);
     particle_balance_.set_fractions(std::move(particles), true);
@@ -968,21 +970,26 @@ class World {
         if (q_ < f.size()) return;
       }
     }
-    /// The next force on particle `a` (null when there is none left): call with ascending `a`.
+    /// The next force on particle `a` (null when there is none left): call with ascending `a`
+    /// (particles may be skipped; their forces are passed over).
     const ParticleWallForce* next_of(std::size_t a) noexcept {
-      if (scratch_ == scratches_.size()) return nullptr;
-      const auto& f = scratches_[scratch_].forces;
-      if (static_cast<std::size_t>(f[q_].particle) != a) return nullptr;
-      const ParticleWallForce* found = &f[q_];
-      if (++q_ == f.size()) {
-        q_ = 0;
-        while (++scratch_ < scratches_.size() && scratches_[scratch_].forces.empty()) {
-        }
-      }
+      while (scratch_ < scratches_.size() && static_cast<std::size_t>(scratches_[scratch_].forces[q_].particle) < a)
+        advance();
+      if (scratch_ == scratches_.size() || static_cast<std::size_t>(scratches_[scratch_].forces[q_].particle) != a)
+        return nullptr;
+      const ParticleWallForce* found = &scratches_[scratch_].forces[q_];
+      advance();
       return found;
     }
 
    private:
+    void advance() noexcept {
+      if (++q_ < scratches_[scratch_].forces.size()) return;
+      q_ = 0;
+      while (++scratch_ < scratches_.size() && scratches_[scratch_].forces.empty()) {
+      }
+    }
+
     std::span<const WallScratch> scratches_;
     std::size_t scratch_ = 0, q_ = 0;
   };
@@ -1031,7 +1038,10 @@ class World {
 #pragma omp parallel num_threads(threads) if (f.parallel())
     {
       const int thread = omp_get_thread_num();
-      pair_phase(f, thread);
+      // Two cuts, each moved until the threads finish together (load_balance.hpp): one for
+      // the pairs and walls before the barrier (the particles near a serrated wall cost
+      // several times the others), one for the sums and kicks after it.
+      pair_phase(f, thread, pair_balance_.share(f.particles));
       pair_balance_.add_busy(omp_get_wtime() - fork);  // from the fork: see kick_and_drift
 #pragma omp barrier
       const double start = omp_get_wtime();
@@ -1050,11 +1060,16 @@ class World {
   };
 
   /// Up to `steps` steps in one parallel region, left early when a drift calls for a
-  /// neighbour rebuild. Each thread keeps its particles from the sums of one step through the
-  /// kick and drift of the next, so a step needs two barriers (after the drift, as the pairs
-  /// read every position; after the pairs, as the sums read every pair) and no fork: on this
-  /// project's VM a fork and join costs 3.3 us and a barrier 1.4, of a 100-140 us step.
-  /// Every thread takes the rebuild decision from the same numbers, so all leave together.
+  /// neighbour rebuild. One cut of the particles (pair_balance_, moved until the threads take
+  /// as long over a whole step) gives each thread its particles, their pair blocks and wall
+  /// contacts, sums, kicks and drift; a thread keeps them from the pairs of one step through
+  /// the drift of the next. A step needs one full barrier, after the drift: the pairs read
+  /// every position, and every thread takes the rebuild decision from the same numbers, so all
+  /// leave together. The pairs' results are waited for only after a thread has summed the
+  /// particles whose every pair it computed itself (sum_own_then_boundary), by which time the
+  /// others have mostly finished theirs. On this project's VM (9,327 grains, ~105 us a step on
+  /// two threads) each thread waited 3.5-4.1 us a step after the drift and 4.2-4.8 after the
+  /// pairs behind two OpenMP barriers; now 3.2-3.9 and 0.3-0.6 (0.17 the median).
   RegionEnd run_between_rebuilds(std::int64_t steps) {
     const ForcePass f = force_pass();
     const int threads = ready_threads();
@@ -1068,40 +1083,50 @@ class World {
       const int nt = omp_get_num_threads();
       if (thread == 0) {
         team = nt;
-        // The cuts change below only between barriers, where no thread reads them.
+        // The cuts change below only where no other thread reads them.
         pair_balance_.ready_for(nt);
-        particle_balance_.ready_for(nt);
+        team_sync_.reset(nt);
+        if (boundary_scratch_.size() < static_cast<std::size_t>(nt)) boundary_scratch_.resize(static_cast<std::size_t>(nt));
       }
 #pragma omp barrier
+      IndexRange mine = pair_balance_.share(f.particles);
+      double busy = 0.0;  // since this thread last counted it
+      // The boundary particles (sum_own_then_boundary) of the share they were found for:
+      // found again when the cut moves (every LoadBalance::window steps at most).
+      std::vector<std::int32_t>& boundary = boundary_scratch_[static_cast<std::size_t>(thread)];
+      IndexRange boundary_of{1, 0};
       for (std::int64_t s = 0; s < steps; ++s) {
         double start = omp_get_wtime();
-        // The particles this thread summed and kicked at the end of the last step.
-        const IndexRange mine = particle_balance_.share(f.particles);
         drift_slots_[static_cast<std::size_t>(thread)].squared_bits = kick_and_drift(mine, f.masses, half, dt_);
-        particle_balance_.add_busy(omp_get_wtime() - start);
         if (thread == 0) {
           wall_drift = move_walls();
           begin_wall_contacts();
         }
-#pragma omp barrier
+        busy += omp_get_wtime() - start;
+        team_sync_.barrier(thread);
         std::uint64_t worst = 0;
         for (int u = 0; u < nt; ++u) worst = std::max(worst, drift_slots_[static_cast<std::size_t>(u)].squared_bits);
         if (needs_rebuild(drift_of(worst), wall_drift)) {
           if (thread == 0) end.stale = true;
           break;
         }
-        // The last step's particle timings are complete; its sums used the cuts, and this
-        // step's sums, after the next barrier, read them.
-        if (thread == 0 && s > 0) particle_balance_.end_step(nt);
         start = omp_get_wtime();
-        pair_phase(f, thread);
-        pair_balance_.add_busy(omp_get_wtime() - start);
-#pragma omp barrier
+        // Thread 0 last moved the cuts before its arrival at the barrier just passed.
+        mine = pair_balance_.share(f.particles);
+        const std::size_t pairs_end = pair_phase(f, thread, mine);
+        // Counted before arriving, so that thread 0 reads it after its wait below.
+        pair_balance_.add_busy(busy + (omp_get_wtime() - start));
+        team_sync_.arrive(thread);
         start = omp_get_wtime();
-        sum_phase(f, thread, half);
-        particle_balance_.add_busy(omp_get_wtime() - start);
+        if (mine.begin != boundary_of.begin || mine.end != boundary_of.end) {
+          find_boundary(mine, {pair_blocks_begin(f, mine.begin), pairs_end}, boundary);
+          boundary_of = mine;
+        }
+        const double waited = sum_own_then_boundary(f, thread, mine, boundary, half);
+        busy = omp_get_wtime() - start - waited;
         if (thread == 0) {
-          // The pair cuts are next read after the next drift's barrier.
+          // Every thread has read its cut for this step (before arriving); they read the
+          // next after the next barrier, which they pass only once thread 0 arrives there.
           pair_balance_.end_step(nt);
           finish_step();
           end.steps_done = s + 1;
@@ -1109,8 +1134,59 @@ class World {
       }
     }
     team_ = team;
-    if (end.steps_done > 0) particle_balance_.end_step(team);
     return end;
+  }
+
+  /// The first pair the pair blocks of the particles from `a` on begin with (see pair_phase).
+  [[nodiscard]] std::size_t pair_blocks_begin(const ForcePass& f, std::size_t a) const noexcept {
+    const auto first = static_cast<std::size_t>(neighbours_.own_begin(a));
+    return std::min(f.pairs, (first + pair_block - 1) / pair_block * pair_block);
+  }
+
+  /// The particles of `mine` with a pair outside `computed` (ascending): with one cut, the
+  /// calling thread found the wall contacts of all of `mine` but computed the pairs in
+  /// `computed` only (whole blocks, see pair_phase).
+  void find_boundary(IndexRange mine, IndexRange computed, std::vector<std::int32_t>& boundary) const {
+    boundary.clear();
+    const auto outside = [&](std::int32_t k) { return static_cast<std::size_t>(k) < computed.begin || static_cast<std::size_t>(k) >= computed.end; };
+    for (std::size_t a = mine.begin; a < mine.end; ++a) {
+      const std::int32_t first = neighbours_.own_begin(a), last = neighbours_.own_begin(a + 1);
+      const auto reverse = neighbours_.reverse(a);
+      // Own pairs are contiguous, the reverse ones ascending: their ends say it.
+      if ((first < last && (outside(first) || outside(last - 1))) ||
+          (!reverse.empty() && (outside(reverse.front()) || outside(reverse.back()))))
+        boundary.push_back(static_cast<std::int32_t>(a));
+    }
+  }
+
+  /// Inside run()'s region, once the calling thread has arrived at team_sync_ after computing
+  /// its pairs: the sums and half kick of its particles `mine`. First those whose every pair
+  /// it computed itself, while the other threads may still compute theirs (reading positions
+  /// and velocities of their own particles and of the `boundary` ones of the others only);
+  /// then, once every thread has arrived, the `boundary` ones, and the half kick of all. Each
+  /// particle's sum is taken as sum_forces takes it, bit for bit. Returns the seconds it waited.
+  double sum_own_then_boundary(const ForcePass& f, int thread, IndexRange mine, std::span<const std::int32_t> boundary,
+                               double half) {
+    const auto scratch = std::span<const WallScratch>(wall_scratch_).subspan(static_cast<std::size_t>(thread), f.walls ? 1 : 0);
+    with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE {
+      WallForceCursor walls(scratch, mine.begin);
+      std::size_t a = mine.begin;
+      for (const std::int32_t next : boundary) {
+        for (; a < static_cast<std::size_t>(next); ++a) sum_forces_of(a, f.masses, walls);
+        ++a;
+      }
+      for (; a < mine.end; ++a) sum_forces_of(a, f.masses, walls);
+    });
+    const double wait_start = omp_get_wtime();
+    team_sync_.wait(thread);
+    const double waited = omp_get_wtime() - wait_start;
+    if (thread == 0) join_wall_contacts(f.walls ? omp_get_num_threads() : 0);
+    with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE {
+      WallForceCursor walls(scratch, mine.begin);
+      for (const std::int32_t a : boundary) sum_forces_of(static_cast<std::size_t>(a), f.masses, walls);
+      f.masses.visit([&](const auto& m) INTERPHASE_ALWAYS_INLINE { this->kick(mine, m, half); });
+    });
+    return waited;
   }
 
   /// Ends a step whose kick, drift and wall motion are done (and the wall contacts begun):
@@ -1152,26 +1228,19 @@ class World {
     return particle_drift + wall_drift + growth_since_rebuild_ > 0.5 * skin_;
   }
 
+  /// Per-pair work goes in blocks whose boundaries do not depend on the thread count, so the
+  /// vector body and scalar tail see the same pairs and results are bit-identical.
+  static constexpr std::size_t pair_block = 256;
+
   /// The calling thread's pair forces and wall contacts, inside a parallel region. A thread's
   /// pairs are those of the particles in its pair share (to whole blocks); its wall contacts
   /// those of the same particles, kept in its scratch.
-  INTERPHASE_ALWAYS_INLINE void pair_phase(const ForcePass& f, int thread) {
-    // Per-pair work in blocks whose boundaries do not depend on the thread count, so the
-    // vector body and scalar tail see the same pairs and results are bit-identical.
-    constexpr std::size_t block = 256;
-    // Two cuts, each moved until the threads finish together (load_balance.hpp): one for
-    // the pairs and walls before the barrier (the particles near a serrated wall cost
-    // several times the others), one for the sums and kicks after it and for the next
-    // drift. The cuts lie close, so few particles' lines move between the cores' caches
-    // (on this project's VM a line costs 0.24 us to move).
-    const IndexRange pair_share = pair_balance_.share(f.particles);
-    const auto first_block = [&](std::size_t a) {
-      return (static_cast<std::size_t>(neighbours_.own_begin(a)) + block - 1) / block;
-    };
-    for (std::size_t b = first_block(pair_share.begin); b < first_block(pair_share.end); ++b)
-      compute_pair_forces(model_, table_, f.kernel_particles, f.kernel_pairs, f.out, b * block,
-                          std::min(f.pairs, (b + 1) * block), dt_);
-    if (!f.walls) return;
+  /// Returns the end of the pairs it computed (they begin at pair_blocks_begin(pair_share.begin)).
+  INTERPHASE_ALWAYS_INLINE std::size_t pair_phase(const ForcePass& f, int thread, IndexRange pair_share) {
+    const std::size_t pairs_end = pair_blocks_begin(f, pair_share.end);
+    for (std::size_t k = pair_blocks_begin(f, pair_share.begin); k < pairs_end; k += pair_block)
+      compute_pair_forces(model_, table_, f.kernel_particles, f.kernel_pairs, f.out, k, std::min(pairs_end, k + pair_block), dt_);
+    if (!f.walls) return pairs_end;
     // In thread order, so in particle order when read one scratch after the other.
     WallScratch& local = wall_scratch_[static_cast<std::size_t>(thread)];
     local.contacts.clear();
@@ -1180,6 +1249,7 @@ class World {
                                         static_cast<std::int32_t>(pair_share.begin));
     const auto last = std::lower_bound(first, wall_candidate_particles_.end(), static_cast<std::int32_t>(pair_share.end));
     for (auto q = first; q != last; ++q) wall_contacts_of(static_cast<std::size_t>(q - wall_candidate_particles_.begin()), local);
+    return pairs_end;
   }
 
   /// After the pair phase's barrier: the calling thread's particles' sums and, if `half_kick`
@@ -1203,35 +1273,38 @@ class World {
   /// hold them in particle order one after the other.
   INTERPHASE_ALWAYS_INLINE void sum_forces(IndexRange share, const ParticleMasses& masses, int scratches) {
     const auto [begin, end] = share;
+    WallForceCursor wall_forces(std::span<const WallScratch>(wall_scratch_).first(static_cast<std::size_t>(scratches)), begin);
+    for (std::size_t a = begin; a < end; ++a) sum_forces_of(a, masses, wall_forces);
+  }
+
+  /// The sum onto particle `a` (see sum_forces), its wall forces read from `wall_forces`.
+  INTERPHASE_ALWAYS_INLINE void sum_forces_of(std::size_t a, const ParticleMasses& masses, WallForceCursor& wall_forces) {
     double* fx = store_.template data<field::FX>();
     double* fy = store_.template data<field::FY>();
     const double gx = gravity_[0], gy = gravity_[1];
-    WallForceCursor wall_forces(std::span<const WallScratch>(wall_scratch_).first(static_cast<std::size_t>(scratches)), begin);
-    for (std::size_t a = begin; a < end; ++a) {
-      double sx = 0.0, sy = 0.0, st = 0.0;
-      for (std::int32_t k = neighbours_.own_begin(a); k < neighbours_.own_begin(a + 1); ++k) {
-        sx -= pair_fx_[static_cast<std::size_t>(k)];
-        sy -= pair_fy_[static_cast<std::size_t>(k)];
-        if constexpr (Model::needs_rotation) st += pair_ti_[static_cast<std::size_t>(k)];
-      }
-      for (const std::int32_t k : neighbours_.reverse(a)) {
-        sx += pair_fx_[static_cast<std::size_t>(k)];
-        sy += pair_fy_[static_cast<std::size_t>(k)];
-        if constexpr (Model::needs_rotation) st += pair_tj_[static_cast<std::size_t>(k)];
-      }
-      const double m = masses.mass(a);
-      double fxa = keep<Precision>(sx + gx * m);
-      double fya = keep<Precision>(sy + gy * m);
-      double ta = keep<Precision>(st);
-      while (const ParticleWallForce* f = wall_forces.next_of(a)) {
-        fxa = keep<Precision>(fxa - f->fx);
-        fya = keep<Precision>(fya - f->fy);
-        ta = keep<Precision>(ta + f->torque);
-      }
-      fx[a] = fxa;
-      fy[a] = fya;
-      if constexpr (Model::needs_rotation) store_.template data<field::Torque>()[a] = ta;
+    double sx = 0.0, sy = 0.0, st = 0.0;
+    for (std::int32_t k = neighbours_.own_begin(a); k < neighbours_.own_begin(a + 1); ++k) {
+      sx -= pair_fx_[static_cast<std::size_t>(k)];
+      sy -= pair_fy_[static_cast<std::size_t>(k)];
+      if constexpr (Model::needs_rotation) st += pair_ti_[static_cast<std::size_t>(k)];
     }
+    for (const std::int32_t k : neighbours_.reverse(a)) {
+      sx += pair_fx_[static_cast<std::size_t>(k)];
+      sy += pair_fy_[static_cast<std::size_t>(k)];
+      if constexpr (Model::needs_rotation) st += pair_tj_[static_cast<std::size_t>(k)];
+    }
+    const double m = masses.mass(a);
+    double fxa = keep<Precision>(sx + gx * m);
+    double fya = keep<Precision>(sy + gy * m);
+    double ta = keep<Precision>(st);
+    while (const ParticleWallForce* f = wall_forces.next_of(a)) {
+      fxa = keep<Precision>(fxa - f->fx);
+      fya = keep<Precision>(fya - f->fy);
+      ta = keep<Precision>(ta + f->torque);
+    }
+    fx[a] = fxa;
+    fy[a] = fya;
+    if constexpr (Model::needs_rotation) store_.template data<field::Torque>()[a] = ta;
   }
 
   /// Particle-wall contacts: features found among each particle's candidate segments, springs
@@ -1407,6 +1480,9 @@ class World {
     std::uint64_t squared_bits = 0;
   };
   std::vector<DriftSlot> drift_slots_;
+  TeamSync team_sync_;  ///< run()'s barriers
+  /// Each thread's particles that wait for other threads' pairs (sum_own_then_boundary).
+  std::vector<std::vector<std::int32_t>> boundary_scratch_;
   std::size_t peak_footprint_ = 0;  ///< see peak_footprint_bytes()
 };
 

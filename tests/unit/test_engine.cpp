@@ -287,8 +287,10 @@ TEST_CASE("The load balance moves the cuts until threads of different speeds fin
 TEST_CASE("One and two threads give bit-identical trajectories, wherever the shares are cut, stepped or run",
           "[engine][omp]") {
   // cuts: none (the load balance moves them), or fixed for the pairs and the particles, far
-  // apart, so that threads compute pairs of particles another thread sums. `stepwise`: by
-  // step() calls instead of run(), which keeps its threads in one region between rebuilds.
+  // apart, so that step()'s threads compute pairs of particles another thread sums (run()
+  // cuts a whole step at the pair cuts: a thread sums the particles whose pairs it computed
+  // before waiting for the others' pairs, then the rest). `stepwise`: by step() calls instead
+  // of run(), which keeps its threads in one region between rebuilds.
   std::int64_t automatic_rebuilds = 0;
   auto run = [&](int threads, bool stepwise, std::vector<double> pair_cuts = {}, std::vector<double> particle_cuts = {}) {
     omp_set_num_threads(threads);
