@@ -20,6 +20,9 @@ struct Wall {
   // wall's current centroid (mean of its points).
   double fx = 0.0, fy = 0.0, torque = 0.0;
   std::vector<double> segment_fx, segment_fy;  ///< the same force split by the segment that owns each contact
+  /// Summed over the same contacts: the elastic part of their normal forces (N) and their
+  /// normal stiffnesses (N/m), what a servo that holds a wall's load needs.
+  double elastic_normal_force = 0.0, normal_stiffness = 0.0;
 
   /// A wall of one material.
   static Wall polyline(std::string name, std::vector<double> xs, std::vector<double> ys, std::int32_t material,
@@ -51,7 +54,8 @@ struct Wall {
     a(x);
     a(y);
     a(segment_material);
-    for (double* v : {&vx, &vy, &displacement_x, &displacement_y, &fx, &fy, &torque}) a(*v);
+    for (double* v : {&vx, &vy, &displacement_x, &displacement_y, &fx, &fy, &torque, &elastic_normal_force, &normal_stiffness})
+      a(*v);
     a(segment_fx);
     a(segment_fy);
   }

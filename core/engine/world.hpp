@@ -216,10 +216,21 @@ class World {
   /// `steps` steps, as many step() calls would make them (bit for bit), with the threads
   /// kept in one parallel region from one neighbour rebuild to the next.
   void run(std::int64_t steps) {
+    run(steps, [] {});
+  }
+
+  /// `steps` steps, each as `before_walls_move(); step();` would make it on an initialised
+  /// World (run initialises one first), bit for bit:
+  /// `before_walls_move` may set the walls' velocities from what they received in the last
+  /// step (a servo, say). It runs on one thread inside the region, between the others' drift
+  /// and their next reading of the walls, so it may read and write the walls (and this
+  /// World's clock and settings) but not the particles.
+  template <class BeforeWallsMove>
+  void run(std::int64_t steps, BeforeWallsMove&& before_walls_move) {
     if (steps <= 0) return;
     if (!initialised_) initialise();
     while (steps > 0) {
-      const RegionEnd end = run_between_rebuilds(steps);
+      const RegionEnd end = run_between_rebuilds(steps, before_walls_move);
       steps -= end.steps_done;
       if (end.stale) {
         complete_step(true);
@@ -939,12 +950,14 @@ class World {
 
   /// A wall's pull on one particle in one contact: what the particle's sum needs (the force
   /// on the wall, which the particle receives with the opposite sign, and the torque on the
-  /// particle) and the moment about the wall's centroid for the wall's own sum.
+  /// particle) and what the wall's own sums need.
   struct ParticleWallForce {
-    std::int32_t particle;  ///< index
-    double fx, fy;          ///< force on the wall, N
-    double torque;          ///< torque on the particle, N m
-    double wall_torque;     ///< moment of the force on the wall about its centroid, N m
+    std::int32_t particle;        ///< index
+    double fx, fy;                ///< force on the wall, N
+    double torque;                ///< torque on the particle, N m
+    double wall_torque;           ///< moment of the force on the wall about its centroid, N m
+    double elastic_normal_force;  ///< the elastic part of the normal force, N
+    double normal_stiffness;      ///< d(elastic normal force)/d(overlap), N/m
   };
   struct FoundContact {
     std::int32_t wall, feature;
@@ -1070,7 +1083,8 @@ class World {
   /// others have mostly finished theirs. On this project's VM (9,327 grains, ~105 us a step on
   /// two threads) each thread waited 3.5-4.1 us a step after the drift and 4.2-4.8 after the
   /// pairs behind two OpenMP barriers; now 3.2-3.9 and 0.3-0.6 (0.17 the median).
-  RegionEnd run_between_rebuilds(std::int64_t steps) {
+  template <class BeforeWallsMove>
+  RegionEnd run_between_rebuilds(std::int64_t steps, BeforeWallsMove& before_walls_move) {
     const ForcePass f = force_pass();
     const int threads = ready_threads();
     const double half = 0.5 * dt_;
@@ -1099,6 +1113,7 @@ class World {
         double start = omp_get_wtime();
         drift_slots_[static_cast<std::size_t>(thread)].squared_bits = kick_and_drift(mine, f.masses, half, dt_);
         if (thread == 0) {
+          before_walls_move();
           wall_drift = move_walls();
           begin_wall_contacts();
         }
@@ -1319,7 +1334,7 @@ class World {
   /// only the threads' wall scratches).
   void begin_wall_contacts() {
     for (auto& w : walls_) {
-      w.fx = w.fy = w.torque = 0.0;
+      w.fx = w.fy = w.torque = w.elastic_normal_force = w.normal_stiffness = 0.0;
       std::fill(w.segment_fx.begin(), w.segment_fx.end(), 0.0);
       std::fill(w.segment_fy.begin(), w.segment_fy.end(), 0.0);
     }
@@ -1356,6 +1371,8 @@ class World {
         w.segment_fx[seg] += f.fx;
         w.segment_fy[seg] += f.fy;
         w.torque += f.wall_torque;
+        w.elastic_normal_force += f.elastic_normal_force;
+        w.normal_stiffness += f.normal_stiffness;
       }
     }
   }
@@ -1435,7 +1452,9 @@ class World {
       const double wfy = force.f_n * g.ny + force.f_t * g.nx;
       const auto& centre = centroids_[static_cast<std::size_t>(c.wall)];
       local.forces.push_back({static_cast<std::int32_t>(k), wfx, wfy, -lever * force.f_t + force.m_roll,
-                              (g.px - centre[0]) * wfy - (g.py - centre[1]) * wfx});
+                              (g.px - centre[0]) * wfy - (g.py - centre[1]) * wfx,
+                              Model::normal_slot::force(p, g.overlap, kin.sqrt_rd),
+                              Model::normal_slot::stiffness(p, kin.sqrt_rd)});
     }
   }
 

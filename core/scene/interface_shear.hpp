@@ -149,19 +149,20 @@ class InterfaceShearTest {
   /// budget is spent; returns the steps taken.
   template <class Progress>
   std::int64_t consolidate(std::int64_t spent, Progress&& progress, const char* what) {
+    constexpr std::int64_t check_every = 500;
     std::int64_t c = 0;
     preparation_.converged = false;
-    for (; spent + c < spec_.max_preparation_steps; ++c) {
-      servo();
-      world_.step();
-      if (c % 500 == 0 && c > 0) {
-        const double err = std::abs(top_stress() - spec_.normal_stress) / spec_.normal_stress;
-        const double ufr = unbalanced_force_ratio();
-        progress(what, std::min(1.0, spec_.unbalanced_force_limit / std::max(ufr, 1e-300)));
-        if (err < spec_.consolidation_tolerance && ufr < spec_.unbalanced_force_limit) {
-          preparation_.converged = true;
-          break;
-        }
+    while (spent + c < spec_.max_preparation_steps) {
+      const std::int64_t n = std::min(check_every, spec_.max_preparation_steps - spent - c);
+      world_.run(n, [&] { servo(); });
+      c += n;
+      if (n < check_every) break;
+      const double err = std::abs(top_stress() - spec_.normal_stress) / spec_.normal_stress;
+      const double ufr = unbalanced_force_ratio();
+      progress(what, std::min(1.0, spec_.unbalanced_force_limit / std::max(ufr, 1e-300)));
+      if (err < spec_.consolidation_tolerance && ufr < spec_.unbalanced_force_limit) {
+        preparation_.converged = true;
+        break;
       }
     }
     return c;
@@ -191,9 +192,15 @@ class InterfaceShearTest {
       if (stop()) return;
     }
     auto displacement = [&] { return cursor_.start_x - lower.displacement_x; };
+    // The lower wall advances by the same amount each step: run up to two steps short of the
+    // next row, snapshot or the end (its displacement sums rounded steps), then step by step,
+    // so that rows and snapshots come at the steps a step-by-step loop gives them.
+    const double per_step = shear_velocity_ * world_.time_step();
     while (displacement() < spec_.shear_displacement - 1e-15) {
-      servo();
-      world_.step();
+      double next = std::min(spec_.shear_displacement, cursor_.next_row + spec_.output_interval);
+      if (cursor_.next_snapshot < snapshots.size()) next = std::min(next, snapshots[cursor_.next_snapshot]);
+      const double ahead = per_step > 0.0 ? std::floor((next - 1e-12 - displacement()) / per_step) - 2.0 : 0.0;
+      world_.run(ahead >= 1.0 ? static_cast<std::int64_t>(std::min(ahead, 1e6)) : 1, [&] { servo(); });
       const double u = displacement();
       while (cursor_.next_snapshot < snapshots.size() && u >= snapshots[cursor_.next_snapshot] - 1e-12)
         on_snapshot(snapshots[cursor_.next_snapshot++]);
@@ -480,25 +487,11 @@ class InterfaceShearTest {
   /// of its contacts, so that one step corrects a fraction alpha of the error. The dashpot part
   /// is left out of the error: it follows the wall's own speed and would make the servo chatter.
   /// The speed is capped at `speed_factor` times the quasi-static speed (and a tenth of the
-  /// skin per step).
+  /// skin per step). It reads only the walls (their sums over the last step's contacts), so
+  /// World::run may call it inside its parallel region, before each step moves the walls.
   void servo(double speed_factor = 1.0) {
     Wall& top = world_.walls()[top_wall];
-    double k_sum = 0.0, f_elastic = 0.0;
-    const auto& p = world_.particles();
-    const auto y = p.template get<field::Y>();
-    const auto r = p.template get<field::Radius>();
-    const PairParams& params = world_.pair_table()(grain, walls);
-    // Only the top wall's few contacts, every step (for_each_contact would walk every pair);
-    // the wall is one horizontal segment wider than the box, so its distance is y_wall - y.
-    for (const auto& c : world_.wall_contacts()) {
-      if (c.wall != static_cast<std::int32_t>(top_wall)) continue;
-      const auto k = static_cast<std::size_t>(world_.index_of_tag(c.tag));
-      const double overlap = r[k] - (top.y.front() - y[k]);
-      if (overlap <= 0.0) continue;
-      const double s = std::sqrt(r[k] * overlap);
-      k_sum += Model::normal_slot::stiffness(params, s);
-      f_elastic += Model::normal_slot::force(params, overlap, s);
-    }
+    const double k_sum = top.normal_stiffness, f_elastic = top.elastic_normal_force;
     const double area = spec_.length * spec_.out_of_plane();
     const double dt = world_.time_step();
     const double v_cap = std::min(0.1 * world_.skin() / dt, speed_factor * quasi_static_speed());

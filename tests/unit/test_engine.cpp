@@ -291,8 +291,11 @@ TEST_CASE("One and two threads give bit-identical trajectories, wherever the sha
   // cuts a whole step at the pair cuts: a thread sums the particles whose pairs it computed
   // before waiting for the others' pairs, then the rest). `stepwise`: by step() calls instead
   // of run(), which keeps its threads in one region between rebuilds.
+  // `servo`: the left wall moves each step by what it received in the last (World::run's
+  // before_walls_move, against the same call before each step()).
   std::int64_t automatic_rebuilds = 0;
-  auto run = [&](int threads, bool stepwise, std::vector<double> pair_cuts = {}, std::vector<double> particle_cuts = {}) {
+  auto run = [&](int threads, bool stepwise, std::vector<double> pair_cuts = {}, std::vector<double> particle_cuts = {},
+                 bool servo = false) {
     omp_set_num_threads(threads);
     auto w = make_world<FullModel>(quartz(), 0.5, 0.2, 0.5, 0.5);
     // Above parallel_threshold particles and pairs, so that both threads really work.
@@ -309,15 +312,24 @@ TEST_CASE("One and two threads give bit-identical trajectories, wherever the sha
     w.set_skin(0.4e-6);
     if (!pair_cuts.empty()) w.fix_share_cuts(pair_cuts, particle_cuts);
     // Forced rebuilds with live springs: the parallel build and the spring restore run too.
+    w.initialise();  // so that the first step's servo, too, reads the walls' first forces
+    const auto push_back_left_wall = [&] {
+      Wall& left = w.walls()[1];
+      left.vx = servo ? -1e-3 * left.elastic_normal_force / (left.normal_stiffness * w.time_step() + 1.0) : 0.0;
+    };
     constexpr int rounds = 10;
     for (int round = 0; round < rounds; ++round) {
       if (stepwise) {
-        for (int s = 0; s < 100; ++s) w.step();
+        for (int s = 0; s < 100; ++s) {
+          push_back_left_wall();
+          w.step();
+        }
       } else {
-        w.run(100);
+        w.run(100, push_back_left_wall);
       }
       w.refresh_neighbours();
     }
+    if (servo) REQUIRE(w.walls()[1].displacement_x < 0.0);
     REQUIRE(w.neighbours().size() >= parallel_threshold);
     automatic_rebuilds = w.statistics().neighbour_rebuilds - rounds;
     return trajectory_state(w);
@@ -332,13 +344,40 @@ TEST_CASE("One and two threads give bit-identical trajectories, wherever the sha
   const auto pairs_high = run(2, false, {0.0, 0.9, 1.0}, {0.0, 0.3, 1.0});
   const auto three = run(3, false, {0.0, 0.1, 0.5, 1.0}, {0.0, 0.6, 0.65, 1.0});
   const auto three_stepwise = run(3, true, {0.0, 0.1, 0.5, 1.0}, {0.0, 0.6, 0.65, 1.0});
+  const auto servo_one = run(1, true, {}, {}, true);
+  const auto servo_two = run(2, false, {}, {}, true);
   omp_set_num_threads(saved);
+  CHECK(servo_one != one);
+  CHECK(servo_one == servo_two);
   CHECK(one == two);
   CHECK(one == two_stepwise);
   CHECK(one == pairs_low);
   CHECK(one == pairs_high);
   CHECK(one == three);
   CHECK(one == three_stepwise);
+}
+
+TEST_CASE("A wall sums the elastic part of its contacts' normal forces and their stiffness", "[engine][wall]") {
+  // Two spheres pressed into a floor at different depths and moving into it (so the dashpot
+  // adds to the wall's force but not to the elastic sum): Hertz, F = 4/3 E* sqrt(R) d^1.5 and
+  // k = 2 E* sqrt(R d) with R the sphere's radius against a flat wall.
+  auto w = make_world<FullModel>(quartz(), 0.5, 0.1, 0.3, 0.3);
+  const double r = 0.5e-3, d1 = 2e-7, d2 = 5e-7;
+  w.add_particle(1, 0.0, r - d1, r, 0, 0.0, -0.01);
+  w.add_particle(2, 3e-3, r - d2, r, 0, 0.0, -0.02);
+  w.add_wall(Wall::polyline("floor", {-2e-3, 5e-3}, {0.0, 0.0}, 0));
+  w.add_wall(Wall::polyline("roof", {-2e-3, 5e-3}, {5e-3, 5e-3}, 0));
+  w.set_time_step(1e-8);
+  w.initialise();
+  const double e_star = quartz().young_modulus() / (2.0 * (1.0 - quartz().poisson * quartz().poisson));
+  const auto hertz = [&](double d) { return 4.0 / 3.0 * e_star * std::sqrt(r) * std::pow(d, 1.5); };
+  const auto stiffness = [&](double d) { return 2.0 * e_star * std::sqrt(r * d); };
+  const Wall& floor = w.walls()[0];
+  CHECK(floor.elastic_normal_force == Approx(hertz(d1) + hertz(d2)).epsilon(1e-6));
+  CHECK(floor.normal_stiffness == Approx(stiffness(d1) + stiffness(d2)).epsilon(1e-6));
+  CHECK(-floor.fy > 1.01 * floor.elastic_normal_force);  // the dashpot pushes too
+  CHECK(w.walls()[1].elastic_normal_force == 0.0);
+  CHECK(w.walls()[1].normal_stiffness == 0.0);
 }
 
 TEST_CASE("Every instruction set integrates the same trajectory, with one material or two", "[engine][simd]") {

@@ -48,7 +48,7 @@ constexpr const char* columns_header = "snapshot_mm,column,id,x0_mm,y0_mm,x_mm,y
 constexpr const char* checkpoint_name = "checkpoint.bin";
 /// Raise whenever what a checkpoint holds changes: an older checkpoint is then refused by name
 /// instead of being misread.
-constexpr const char* checkpoint_format = "interface shear checkpoint, layout 7";
+constexpr const char* checkpoint_format = "interface shear checkpoint, layout 8";
 constexpr int exit_interrupted = 130;
 
 void append_row(std::string& out, const ShearState& s) {
