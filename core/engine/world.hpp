@@ -1030,11 +1030,13 @@ class World {
     }
     return f;
   }
-  /// Threads a parallel region may get, with a wall scratch and a drift slot for each.
+  /// Threads a parallel region may get, with a wall scratch, a drift slot and a list of
+  /// boundary particles for each.
   int ready_threads() {
     const int threads = std::max(1, omp_get_max_threads());
     if (static_cast<int>(wall_scratch_.size()) < threads) wall_scratch_.resize(static_cast<std::size_t>(threads));
     if (static_cast<int>(drift_slots_.size()) < threads) drift_slots_.resize(static_cast<std::size_t>(threads));
+    if (static_cast<int>(boundary_scratch_.size()) < threads) boundary_scratch_.resize(static_cast<std::size_t>(threads));
     return threads;
   }
 
@@ -1100,7 +1102,6 @@ class World {
         // The cuts change below only where no other thread reads them.
         pair_balance_.ready_for(nt);
         team_sync_.reset(nt);
-        if (boundary_scratch_.size() < static_cast<std::size_t>(nt)) boundary_scratch_.resize(static_cast<std::size_t>(nt));
       }
 #pragma omp barrier
       IndexRange mine = pair_balance_.share(f.particles);
@@ -1490,8 +1491,9 @@ class World {
   std::int64_t steps_ = 0;
   bool initialised_ = false;
   WorldStatistics stats_;
-  /// Where the threads' shares are cut: for the pairs and walls, and for the particles'
-  /// sums, kicks and drift (pair_phase, sum_phase, run_between_rebuilds).
+  /// Where the threads' shares are cut: in step(), for the pairs and walls, and for the
+  /// particles' sums, kicks and drift (pair_phase, sum_phase); in run(), the first for all of a
+  /// step (run_between_rebuilds).
   LoadBalance pair_balance_, particle_balance_;
   int team_ = 1;  ///< threads the last force phases ran on
   /// Each thread's largest squared drift (run_between_rebuilds), on a cache line of its own.
