@@ -223,8 +223,8 @@ class World {
   /// World (run initialises one first), bit for bit:
   /// `before_walls_move` may set the walls' velocities from what they received in the last
   /// step (a servo, say). It runs on one thread inside the region, between the others' drift
-  /// and their next reading of the walls, so it may read and write the walls (and this
-  /// World's clock and settings) but not the particles.
+  /// and their next reading of the walls, so it may read and write the walls (and read this
+  /// World's clock and settings) but not the particles, and must not throw.
   template <class BeforeWallsMove>
   void run(std::int64_t steps, BeforeWallsMove&& before_walls_move) {
     if (steps <= 0) return;
