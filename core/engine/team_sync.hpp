@@ -43,9 +43,13 @@ class TeamSync {
       if (u == static_cast<std::size_t>(thread)) continue;
       // Spin briefly (a wait is a few microseconds), then give the core away: with more
       // threads than cores the thread waited for may need it.
-      for (int spins = 0; slots_[u].arrivals.load(std::memory_order_acquire) < target; ++spins) {
-        if (spins < spin_limit) pause();
-        else std::this_thread::yield();
+      for (int spins = 0; slots_[u].arrivals.load(std::memory_order_acquire) < target;) {
+        if (spins < spin_limit) {
+          pause();
+          ++spins;
+        } else {
+          std::this_thread::yield();
+        }
       }
     }
   }
