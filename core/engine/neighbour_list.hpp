@@ -80,8 +80,10 @@ class NeighbourList {
         const std::int32_t cx = c % cells.columns(), cy = c / cells.columns();
         for (std::int32_t oy = std::max(cy - 1, 0); oy <= std::min(cy + 1, cells.rows() - 1); ++oy) {
           for (std::int32_t ox = std::max(cx - 1, 0); ox <= std::min(cx + 1, cells.columns() - 1); ++ox) {
-            for (const std::int32_t b : cells.points(static_cast<std::size_t>(oy * cells.columns() + ox))) {
-              if (static_cast<std::size_t>(b) <= a) continue;
+            // A cell's points are in index order, so those after a are a suffix: found by a
+            // search instead of a test per point that fails unpredictably for half of them.
+            const auto points = cells.points(static_cast<std::size_t>(oy * cells.columns() + ox));
+            for (const std::int32_t b : points.subspan(after(points, a))) {
               const double dx = x[static_cast<std::size_t>(b)] - x[a], dy = y[static_cast<std::size_t>(b)] - y[a];
               const double reach = radius[a] + radius[static_cast<std::size_t>(b)] + skin;
               if (dx * dx + dy * dy < reach * reach) local.push_back({static_cast<std::int32_t>(a), b});
@@ -180,6 +182,14 @@ class NeighbourList {
     cursor_.assign(rev_offsets_.begin(), rev_offsets_.end() - 1);
     for (std::size_t k = 0; k < m; ++k)
       rev_pairs_[static_cast<std::size_t>(cursor_[static_cast<std::size_t>(j_[k])]++)] = static_cast<std::int32_t>(k);
+  }
+
+  /// How many of `points` (ascending) are <= a.
+  [[nodiscard]] static std::size_t after(std::span<const std::int32_t> points, std::size_t a) noexcept {
+    const auto ia = static_cast<std::int32_t>(a);
+    if (points.empty() || points.back() <= ia) return points.size();
+    if (points.front() > ia) return 0;
+    return static_cast<std::size_t>(std::upper_bound(points.begin(), points.end(), ia) - points.begin());
   }
 
   /// Where the spring saved for the pair (first, second), by tags in that order, lies; -1 if none.
