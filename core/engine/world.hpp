@@ -145,14 +145,8 @@ class World {
   /// expansion for sample preparation. The growth counts towards the neighbour refresh
   /// criterion like a displacement, so small steps of growth cost no rebuild each.
   void scale_radii(double factor) {
-    if (!(factor > 0.0)) throw std::invalid_argument("World::scale_radii: factor must be positive");
-    double* r = store_.template data<field::Radius>();
-    double grown = 0.0;
-    for (std::size_t k = 0; k < size(); ++k) {
-      grown = std::max(grown, std::abs(factor - 1.0) * r[k]);
-      r[k] *= factor;
-    }
-    growth_since_rebuild_ += grown;
+    check_growth(factor, "scale_radii");
+    growth_since_rebuild_ += scale_radii_of({0, size()}, factor);
   }
 
   /// Replaces the constants of one material pair (e.g. friction lowered during preparation).
@@ -192,7 +186,7 @@ class World {
     const double max_drift = kick_and_drift(0.5 * dt_, dt_);
     const double wall_drift = move_walls();
     begin_wall_contacts();
-    complete_step(needs_rebuild(max_drift, wall_drift));
+    complete_step(needs_rebuild(max_drift, wall_drift, growth_since_rebuild_));
   }
 
   /// Rebuilds the neighbour lists now (counted like an automatic rebuild, so the reordering
@@ -227,10 +221,19 @@ class World {
   /// World's clock and settings) but not the particles, and must not throw.
   template <class BeforeWallsMove>
   void run(std::int64_t steps, BeforeWallsMove&& before_walls_move) {
+    run_growing(steps, 1.0, before_walls_move);
+  }
+
+  /// As run(steps, before_walls_move), each step as `scale_radii(growth); before_walls_move();
+  /// step();` would make it, bit for bit: radius expansion inside the region, each thread
+  /// scaling its own particles before their kick.
+  template <class BeforeWallsMove>
+  void run_growing(std::int64_t steps, double growth, BeforeWallsMove&& before_walls_move) {
+    check_growth(growth, "run_growing");
     if (steps <= 0) return;
     if (!initialised_) initialise();
     while (steps > 0) {
-      const RegionEnd end = run_between_rebuilds(steps, before_walls_move);
+      const RegionEnd end = run_between_rebuilds(steps, growth, before_walls_move);
       steps -= end.steps_done;
       if (end.stale) {
         complete_step(true);
@@ -726,6 +729,22 @@ class World {
     });
   }
 
+  static void check_growth(double factor, const char* caller) {
+    if (!(factor > 0.0)) throw std::invalid_argument(std::string("World::") + caller + ": factor must be positive");
+  }
+
+  /// Scales the radii of `share` by `factor`; returns the largest growth of a radius (the
+  /// largest over several shares is that over their union, bit for bit).
+  double scale_radii_of(IndexRange share, double factor) noexcept {
+    double* r = store_.template data<field::Radius>();
+    double grown = 0.0;
+    for (std::size_t k = share.begin; k < share.end; ++k) {
+      grown = std::max(grown, std::abs(factor - 1.0) * r[k]);
+      r[k] *= factor;
+    }
+    return grown;
+  }
+
   /// The largest distance a particle may lie from where it was at the last rebuild, from the
   /// bits of the largest squared distance of the float reference positions.
   [[nodiscard]] double drift_of(std::uint64_t squared_bits) const noexcept {
@@ -1085,13 +1104,17 @@ class World {
   /// others have mostly finished theirs. On this project's VM (9,327 grains, ~105 us a step on
   /// two threads) each thread waited 3.5-4.1 us a step after the drift and 4.2-4.8 after the
   /// pairs behind two OpenMP barriers; now 3.2-3.9 and 0.3-0.6 (0.17 the median).
+  /// Radii grow by `growth` before each step's kick (each thread its own particles; every
+  /// thread adds the same largest growth to its copy of growth_since_rebuild_).
   template <class BeforeWallsMove>
-  RegionEnd run_between_rebuilds(std::int64_t steps, BeforeWallsMove& before_walls_move) {
+  RegionEnd run_between_rebuilds(std::int64_t steps, double growth, BeforeWallsMove& before_walls_move) {
     const ForcePass f = force_pass();
     const int threads = ready_threads();
     const double half = 0.5 * dt_;
+    const bool grows = growth != 1.0;
     RegionEnd end{0, false};
     double wall_drift = 0.0;
+    double grown_since_rebuild = growth_since_rebuild_;
     int team = 1;
 #pragma omp parallel num_threads(threads) if (f.parallel())
     {
@@ -1110,8 +1133,12 @@ class World {
       // found again when the cut moves (every LoadBalance::window steps at most).
       std::vector<std::int32_t>& boundary = boundary_scratch_[static_cast<std::size_t>(thread)];
       IndexRange boundary_of{1, 0};
+      double growth_seen = growth_since_rebuild_;  // this thread's copy
       for (std::int64_t s = 0; s < steps; ++s) {
         double start = omp_get_wtime();
+        // Another thread's pairs read these radii until it arrives after them; this thread
+        // passed its wait for that in the last step's sums.
+        if (grows) drift_slots_[static_cast<std::size_t>(thread)].grown = scale_radii_of(mine, growth);
         drift_slots_[static_cast<std::size_t>(thread)].squared_bits = kick_and_drift(mine, f.masses, half, dt_);
         if (thread == 0) {
           before_walls_move();
@@ -1121,8 +1148,16 @@ class World {
         busy += omp_get_wtime() - start;
         team_sync_.barrier(thread);
         std::uint64_t worst = 0;
-        for (int u = 0; u < nt; ++u) worst = std::max(worst, drift_slots_[static_cast<std::size_t>(u)].squared_bits);
-        if (needs_rebuild(drift_of(worst), wall_drift)) {
+        double grown = 0.0;
+        for (int u = 0; u < nt; ++u) {
+          worst = std::max(worst, drift_slots_[static_cast<std::size_t>(u)].squared_bits);
+          grown = std::max(grown, drift_slots_[static_cast<std::size_t>(u)].grown);
+        }
+        if (grows) {
+          growth_seen += grown;
+          if (thread == 0) grown_since_rebuild = growth_seen;
+        }
+        if (needs_rebuild(drift_of(worst), wall_drift, growth_seen)) {
           if (thread == 0) end.stale = true;
           break;
         }
@@ -1150,6 +1185,7 @@ class World {
       }
     }
     team_ = team;
+    growth_since_rebuild_ = grown_since_rebuild;
     return end;
   }
 
@@ -1239,9 +1275,9 @@ class World {
   }
 
   /// Whether the lists may miss a contact: a particle and a wall may have closed half the
-  /// skin each since the last rebuild (and radii grown by `growth_since_rebuild_`).
-  [[nodiscard]] bool needs_rebuild(double particle_drift, double wall_drift) const noexcept {
-    return particle_drift + wall_drift + growth_since_rebuild_ > 0.5 * skin_;
+  /// skin each since the last rebuild, and the radii grown by `growth`.
+  [[nodiscard]] bool needs_rebuild(double particle_drift, double wall_drift, double growth) const noexcept {
+    return particle_drift + wall_drift + growth > 0.5 * skin_;
   }
 
   /// Per-pair work goes in blocks whose boundaries do not depend on the thread count, so the
@@ -1499,6 +1535,7 @@ class World {
   /// Each thread's largest squared drift (run_between_rebuilds), on a cache line of its own.
   struct alignas(64) DriftSlot {
     std::uint64_t squared_bits = 0;
+    double grown = 0.0;  ///< the largest radius growth of the step (run_growing)
   };
   std::vector<DriftSlot> drift_slots_;
   TeamSync team_sync_;  ///< run()'s barriers

@@ -101,15 +101,10 @@ class InterfaceShearTest {
     double fraction = spec_.initial_radius_fraction;
     const std::int64_t budget = spec_.max_preparation_steps;
     std::int64_t s = 0;
-    auto grow = [&](double rate) {
-      const double f = std::min(1.0 + rate, 1.0 / fraction);
-      world_.scale_radii(f);
-      fraction *= f;
-    };
     const double jammed = spec_.jamming_stress_fraction * spec_.normal_stress;
+    // Steps s, s + 1, ... through the next whose index is a multiple of 100.
     for (; s < budget && fraction < 1.0; ++s) {
-      grow(spec_.growth_per_step);
-      world_.step();
+      s += grow_and_run(s, 100, spec_.growth_per_step, fraction, [] {}) - 1;
       if (s % 100 == 0) {
         if (mean_wall_stress() >= jammed) break;
         if (s % 2000 == 0) progress("expanding radii", fraction);
@@ -121,9 +116,7 @@ class InterfaceShearTest {
     // in a box of fixed length); the servo may move at four times that.
     const double cap = 8.0 * spec_.preparation_inertial_number / spec_.quasi_static_limit;
     for (; s < budget && fraction < 1.0; ++s) {
-      grow(slow);
-      servo(cap);
-      world_.step();
+      s += grow_and_run(s, 2000, slow, fraction, [&] { servo(cap); }) - 1;
       if (s % 2000 == 0) {
         if (mean_wall_stress() >= spec_.expansion_stress_factor * spec_.normal_stress) break;
         progress("growing under the servo", fraction);
@@ -142,6 +135,35 @@ class InterfaceShearTest {
     top_start_ = world_.walls()[top_wall].y.front();
     choose_shear_velocity();
     pick_columns();
+  }
+
+  /// Radius expansion (preparation stages 1 and 2): steps from index `s` through the next
+  /// whose index is a multiple of `every` (or the budget's end, or full size), each as
+  /// `grow(rate); servo(); step();` with grow() scaling the radii by min(1 + rate, 1 /
+  /// fraction) and `fraction` by that. The steps at the full rate go through one
+  /// World::run_growing (bit for bit the same), the last one or two, where the fraction
+  /// reaches 1, one at a time. Returns the steps taken: at least one while s is within the budget
+  /// and the fraction below 1.
+  template <class Servo>
+  std::int64_t grow_and_run(std::int64_t s, std::int64_t every, double rate, double& fraction, Servo&& servo) {
+    const std::int64_t wanted = std::min(spec_.max_preparation_steps - s, s % every == 0 ? 1 : every - s % every + 1);
+    std::int64_t full_rate = 0;
+    double reached = fraction;
+    while (full_rate < wanted && 1.0 + rate <= 1.0 / reached) {
+      reached *= 1.0 + rate;
+      ++full_rate;
+    }
+    world_.run_growing(full_rate, 1.0 + rate, servo);
+    fraction = reached;
+    std::int64_t taken = full_rate;
+    for (; taken < wanted && fraction < 1.0; ++taken) {
+      const double f = std::min(1.0 + rate, 1.0 / fraction);
+      world_.scale_radii(f);
+      fraction *= f;
+      servo();
+      world_.step();
+    }
+    return taken;
   }
 
   /// Steps under the servo until the top stress is within the tolerance of the target and the

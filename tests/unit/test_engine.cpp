@@ -292,10 +292,11 @@ TEST_CASE("One and two threads give bit-identical trajectories, wherever the sha
   // before waiting for the others' pairs, then the rest). `stepwise`: by step() calls instead
   // of run(), which keeps its threads in one region between rebuilds.
   // `servo`: the left wall moves each step by what it received in the last (World::run's
-  // before_walls_move, against the same call before each step()).
+  // before_walls_move, against the same call before each step()). `growth`: the radii grow by
+  // this factor before each step (World::run_growing, against scale_radii before step()).
   std::int64_t automatic_rebuilds = 0;
   auto run = [&](int threads, bool stepwise, std::vector<double> pair_cuts = {}, std::vector<double> particle_cuts = {},
-                 bool servo = false) {
+                 bool servo = false, double growth = 1.0) {
     omp_set_num_threads(threads);
     auto w = make_world<FullModel>(quartz(), 0.5, 0.2, 0.5, 0.5);
     // Above parallel_threshold particles and pairs, so that both threads really work.
@@ -321,9 +322,12 @@ TEST_CASE("One and two threads give bit-identical trajectories, wherever the sha
     for (int round = 0; round < rounds; ++round) {
       if (stepwise) {
         for (int s = 0; s < 100; ++s) {
+          if (growth != 1.0) w.scale_radii(growth);
           push_back_left_wall();
           w.step();
         }
+      } else if (growth != 1.0) {
+        w.run_growing(100, growth, push_back_left_wall);
       } else {
         w.run(100, push_back_left_wall);
       }
@@ -346,9 +350,19 @@ TEST_CASE("One and two threads give bit-identical trajectories, wherever the sha
   const auto three_stepwise = run(3, true, {0.0, 0.1, 0.5, 1.0}, {0.0, 0.6, 0.65, 1.0});
   const auto servo_one = run(1, true, {}, {}, true);
   const auto servo_two = run(2, false, {}, {}, true);
+  // Radii growing by 1e-9 m a step: a quarter of half the skin in 100 steps.
+  constexpr double growth = 1.0 + 2e-6;
+  const auto grow_one = run(1, true, {}, {}, true, growth);
+  const std::int64_t growing_rebuilds = automatic_rebuilds;
+  const auto grow_two = run(2, false, {}, {}, true, growth);
+  const auto grow_three = run(3, false, {0.0, 0.1, 0.5, 1.0}, {0.0, 0.6, 0.65, 1.0}, true, growth);
   omp_set_num_threads(saved);
   CHECK(servo_one != one);
   CHECK(servo_one == servo_two);
+  CHECK(grow_one != servo_one);
+  CHECK(growing_rebuilds > 0);
+  CHECK(grow_one == grow_two);
+  CHECK(grow_one == grow_three);
   CHECK(one == two);
   CHECK(one == two_stepwise);
   CHECK(one == pairs_low);
