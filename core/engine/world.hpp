@@ -1148,12 +1148,10 @@ class World {
         busy += omp_get_wtime() - start;
         team_sync_.barrier(thread);
         std::uint64_t worst = 0;
-        double grown = 0.0;
-        for (int u = 0; u < nt; ++u) {
-          worst = std::max(worst, drift_slots_[static_cast<std::size_t>(u)].squared_bits);
-          grown = std::max(grown, drift_slots_[static_cast<std::size_t>(u)].grown);
-        }
+        for (int u = 0; u < nt; ++u) worst = std::max(worst, drift_slots_[static_cast<std::size_t>(u)].squared_bits);
         if (grows) {
+          double grown = 0.0;
+          for (int u = 0; u < nt; ++u) grown = std::max(grown, drift_slots_[static_cast<std::size_t>(u)].grown);
           growth_seen += grown;
           if (thread == 0) grown_since_rebuild = growth_seen;
         }
