@@ -1153,7 +1153,6 @@ class World {
           double grown = 0.0;
           for (int u = 0; u < nt; ++u) grown = std::max(grown, drift_slots_[static_cast<std::size_t>(u)].grown);
           growth_seen += grown;
-          if (thread == 0) grown_since_rebuild = growth_seen;
         }
         if (needs_rebuild(drift_of(worst), wall_drift, growth_seen)) {
           if (thread == 0) end.stale = true;
@@ -1181,6 +1180,7 @@ class World {
           end.steps_done = s + 1;
         }
       }
+      if (thread == 0) grown_since_rebuild = growth_seen;
     }
     team_ = team;
     growth_since_rebuild_ = grown_since_rebuild;
