@@ -722,10 +722,13 @@ class World {
   }
 
   /// kick_and_drift of particles [begin, end) with the instruction set and the mass model
-  /// chosen at run time; the bits of the largest squared drift (see the loop below).
+  /// chosen at run time; the bits of the largest squared drift (see the loop below). With
+  /// `RestartForces` the forces the kick read become gravity's and the torques zero, the start
+  /// of the sums pair_phase's scatter adds the pairs to.
+  template <bool RestartForces = false>
   std::uint64_t kick_and_drift(IndexRange share, const ParticleMasses& masses, double h, double dt) {
     return with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE {
-      return masses.visit([&](const auto& m) INTERPHASE_ALWAYS_INLINE { return kick_and_drift(share, m, h, dt); });
+      return masses.visit([&](const auto& m) INTERPHASE_ALWAYS_INLINE { return kick_and_drift<RestartForces>(share, m, h, dt); });
     });
   }
 
@@ -756,9 +759,9 @@ class World {
     double* vx;
     double* vy;
     double* omega;  ///< null without rotation
-    const double* fx;
-    const double* fy;
-    const double* torque;  ///< null without rotation
+    double* fx;  ///< written only to restart the sums (kick_and_drift)
+    double* fy;
+    double* torque;  ///< null without rotation
   };
   [[nodiscard]] KickArrays kick_arrays() noexcept {
     KickArrays a{store_.template data<field::VX>(), store_.template data<field::VY>(), nullptr,
@@ -781,7 +784,7 @@ class World {
   /// kick_and_drift for particles [begin, end). Returns the bits of the largest squared drift:
   /// non-negative doubles order as their bit patterns do, and an integer max reduction
   /// vectorises with every compiler (Clang 14 leaves a double one scalar).
-  template <class Masses>
+  template <bool RestartForces, class Masses>
   INTERPHASE_ALWAYS_INLINE std::uint64_t kick_and_drift(IndexRange share, const Masses& masses, double h, double dt) {
     const KickArrays a = kick_arrays();
     double* x = store_.template data<field::X>();
@@ -790,10 +793,16 @@ class World {
     const float* yr = store_.template data<field::YRef>();
     [[maybe_unused]] double* rot = nullptr;
     if constexpr (Model::needs_rotation) rot = store_.template data<field::Rotation>();
+    [[maybe_unused]] const double gx = gravity_[0], gy = gravity_[1];
     std::uint64_t worst = 0;
 #pragma omp simd reduction(max : worst)
     for (std::size_t k = share.begin; k < share.end; ++k) {
       kick(a, masses, k, h);
+      if constexpr (RestartForces) {
+        a.fx[k] = gx * masses.mass(k);
+        a.fy[k] = gy * masses.mass(k);
+        if constexpr (Model::needs_rotation) a.torque[k] = 0.0;
+      }
       x[k] = keep<Precision>(x[k] + dt * a.vx[k]);
       y[k] = keep<Precision>(y[k] + dt * a.vy[k]);
       const double dx = x[k] - double(xr[k]), dy = y[k] - double(yr[k]);
@@ -1139,7 +1148,7 @@ class World {
         // Another thread's pairs read these radii until it arrives after them; this thread
         // passed its wait for that in the last step's sums.
         if (grows) drift_slots_[static_cast<std::size_t>(thread)].grown = scale_radii_of(mine, growth);
-        drift_slots_[static_cast<std::size_t>(thread)].squared_bits = kick_and_drift(mine, f.masses, half, dt_);
+        drift_slots_[static_cast<std::size_t>(thread)].squared_bits = kick_and_drift<true>(mine, f.masses, half, dt_);
         if (thread == 0) {
           before_walls_move();
           wall_drift = move_walls();
@@ -1161,7 +1170,7 @@ class World {
         start = omp_get_wtime();
         // Thread 0 last moved the cuts before its arrival at the barrier just passed.
         mine = pair_balance_.share(f.particles);
-        const std::size_t pairs_end = pair_phase(f, thread, mine);
+        const std::size_t pairs_end = pair_phase(f, thread, mine, true);
         // Counted before arriving, so that thread 0 reads it after its wait below.
         pair_balance_.add_busy(busy + (omp_get_wtime() - start));
         team_sync_.arrive(thread);
@@ -1211,22 +1220,16 @@ class World {
 
   /// Inside run()'s region, once the calling thread has arrived at team_sync_ after computing
   /// its pairs: the sums and half kick of its particles `mine`. First those whose every pair
-  /// it computed itself, while the other threads may still compute theirs (reading positions
-  /// and velocities of their own particles and of the `boundary` ones of the others only);
-  /// then, once every thread has arrived, the `boundary` ones, and the half kick of all. Each
-  /// particle's sum is taken as sum_forces takes it, bit for bit. Returns the seconds it waited.
+  /// it computed itself, and so added up (pair_phase's scatter), while the other threads may
+  /// still compute theirs (reading positions and velocities of their own particles and of the
+  /// `boundary` ones of the others only); then, once every thread has arrived, the `boundary`
+  /// ones, gathered, and the half kick of all. Each particle's sum is taken as sum_forces takes
+  /// it, bit for bit. Returns the seconds it waited.
   double sum_own_then_boundary(const ForcePass& f, int thread, IndexRange mine, std::span<const std::int32_t> boundary,
                                double half) {
     const auto scratch = std::span<const WallScratch>(wall_scratch_).subspan(static_cast<std::size_t>(thread), f.walls ? 1 : 0);
-    with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE {
-      WallForceCursor walls(scratch, mine.begin);
-      std::size_t a = mine.begin;
-      for (const std::int32_t next : boundary) {
-        for (; a < static_cast<std::size_t>(next); ++a) sum_forces_of(a, f.masses, walls);
-        ++a;
-      }
-      for (; a < mine.end; ++a) sum_forces_of(a, f.masses, walls);
-    });
+    // The boundary particles too: their sums are taken again below.
+    finish_scattered_forces(mine, scratch.empty() ? std::span<const ParticleWallForce>() : scratch.front().forces);
     const double wait_start = omp_get_wtime();
     team_sync_.wait(thread);
     const double waited = omp_get_wtime() - wait_start;
@@ -1286,10 +1289,15 @@ class World {
   /// pairs are those of the particles in its pair share (to whole blocks); its wall contacts
   /// those of the same particles, kept in its scratch.
   /// Returns the end of the pairs it computed (they begin at pair_blocks_begin(pair_share.begin)).
-  INTERPHASE_ALWAYS_INLINE std::size_t pair_phase(const ForcePass& f, int thread, IndexRange pair_share) {
+  /// With `scatter`, each block's results are also added to the forces of the share's
+  /// particles (add_pair_forces), which kick_and_drift<true> cleared.
+  INTERPHASE_ALWAYS_INLINE std::size_t pair_phase(const ForcePass& f, int thread, IndexRange pair_share, bool scatter = false) {
     const std::size_t pairs_end = pair_blocks_begin(f, pair_share.end);
-    for (std::size_t k = pair_blocks_begin(f, pair_share.begin); k < pairs_end; k += pair_block)
-      compute_pair_forces(model_, table_, f.kernel_particles, f.kernel_pairs, f.out, k, std::min(pairs_end, k + pair_block), dt_);
+    for (std::size_t k = pair_blocks_begin(f, pair_share.begin); k < pairs_end; k += pair_block) {
+      const std::size_t block_end = std::min(pairs_end, k + pair_block);
+      compute_pair_forces(model_, table_, f.kernel_particles, f.kernel_pairs, f.out, k, block_end, dt_);
+      if (scatter) add_pair_forces(f, pair_share, k, block_end);
+    }
     if (!f.walls) return pairs_end;
     // In thread order, so in particle order when read one scratch after the other.
     WallScratch& local = wall_scratch_[static_cast<std::size_t>(thread)];
@@ -1300,6 +1308,41 @@ class World {
     const auto last = std::lower_bound(first, wall_candidate_particles_.end(), static_cast<std::int32_t>(pair_share.end));
     for (auto q = first; q != last; ++q) wall_contacts_of(static_cast<std::size_t>(q - wall_candidate_particles_.begin()), local);
     return pairs_end;
+  }
+
+  /// Adds the results of pairs [begin, end), in pair order, to the forces and torques of the
+  /// particles of `mine` among their two: a particle all of whose pairs are added so has
+  /// sum_forces_of's sum of them, bit for bit (from zero, in the same order). Read back while
+  /// the block is still in the first-level cache, instead of gathered from memory later through
+  /// the reverse list: the sums took 35 % of a step on one thread (AVX2, 9,327 grains), most of
+  /// it on those gathers and the two short loops a particle.
+  INTERPHASE_ALWAYS_INLINE void add_pair_forces(const ForcePass& f, IndexRange mine, std::size_t begin, std::size_t end) {
+    double* const fx = store_.template data<field::FX>();
+    double* const fy = store_.template data<field::FY>();
+    [[maybe_unused]] double* torque = nullptr;
+    if constexpr (Model::needs_rotation) torque = store_.template data<field::Torque>();
+    const std::int32_t* const pi = f.kernel_pairs.i;
+    const std::int32_t* const pj = f.kernel_pairs.j;
+    const kernel_real* const rx = f.out.fx;
+    const kernel_real* const ry = f.out.fy;
+    const kernel_real* const ti = f.out.torque_i;
+    const kernel_real* const tj = f.out.torque_j;
+    const std::size_t width = mine.end - mine.begin;
+    const auto in_mine = [&](std::size_t a) { return a - mine.begin < width; };
+    for (std::size_t k = begin; k < end; ++k) {
+      const auto i = static_cast<std::size_t>(pi[k]), j = static_cast<std::size_t>(pj[k]);
+      const double px = rx[k], py = ry[k];
+      if (in_mine(i)) {
+        fx[i] -= px;
+        fy[i] -= py;
+        if constexpr (Model::needs_rotation) torque[i] += ti[k];
+      }
+      if (in_mine(j)) {
+        fx[j] += px;
+        fy[j] += py;
+        if constexpr (Model::needs_rotation) torque[j] += tj[k];
+      }
+    }
   }
 
   /// After the pair phase's barrier: the calling thread's particles' sums and, if `half_kick`
@@ -1316,45 +1359,69 @@ class World {
     });
   }
 
-  /// Sums the per-pair results and the wall forces onto particles [begin, end), in a fixed
-  /// order (a particle's own pairs, the pairs it is the second of, its wall contacts): no
-  /// atomics and no dependence on the number of threads or where the shares are cut. Adds
-  /// gravity. The wall forces are read from the first `scratches` threads' scratches, which
-  /// hold them in particle order one after the other.
+  /// Sums gravity, the per-pair results and the wall forces onto particles [begin, end), in a
+  /// fixed order (sum_forces_of): no atomics and no dependence on the number of threads or
+  /// where the shares are cut. The wall forces are read from the first `scratches` threads'
+  /// scratches, which hold them in particle order one after the other.
   INTERPHASE_ALWAYS_INLINE void sum_forces(IndexRange share, const ParticleMasses& masses, int scratches) {
     const auto [begin, end] = share;
     WallForceCursor wall_forces(std::span<const WallScratch>(wall_scratch_).first(static_cast<std::size_t>(scratches)), begin);
     for (std::size_t a = begin; a < end; ++a) sum_forces_of(a, masses, wall_forces);
   }
 
-  /// The sum onto particle `a` (see sum_forces), its wall forces read from `wall_forces`.
+  /// The sum onto particle `a` (see sum_forces), its wall forces read from `wall_forces`:
+  /// gravity, then the pairs in pair order (those it is the second of, all before its own, then
+  /// its own), the order in which pair_phase's scatter adds them (add_pair_forces), then the
+  /// walls (finish_force_of).
   INTERPHASE_ALWAYS_INLINE void sum_forces_of(std::size_t a, const ParticleMasses& masses, WallForceCursor& wall_forces) {
-    double* fx = store_.template data<field::FX>();
-    double* fy = store_.template data<field::FY>();
-    const double gx = gravity_[0], gy = gravity_[1];
-    double sx = 0.0, sy = 0.0, st = 0.0;
-    for (std::int32_t k = neighbours_.own_begin(a); k < neighbours_.own_begin(a + 1); ++k) {
-      sx -= pair_fx_[static_cast<std::size_t>(k)];
-      sy -= pair_fy_[static_cast<std::size_t>(k)];
-      if constexpr (Model::needs_rotation) st += pair_ti_[static_cast<std::size_t>(k)];
-    }
+    const double m = masses.mass(a);
+    double sx = gravity_[0] * m, sy = gravity_[1] * m, st = 0.0;
     for (const std::int32_t k : neighbours_.reverse(a)) {
       sx += pair_fx_[static_cast<std::size_t>(k)];
       sy += pair_fy_[static_cast<std::size_t>(k)];
       if constexpr (Model::needs_rotation) st += pair_tj_[static_cast<std::size_t>(k)];
     }
-    const double m = masses.mass(a);
-    double fxa = keep<Precision>(sx + gx * m);
-    double fya = keep<Precision>(sy + gy * m);
-    double ta = keep<Precision>(st);
-    while (const ParticleWallForce* f = wall_forces.next_of(a)) {
-      fxa = keep<Precision>(fxa - f->fx);
-      fya = keep<Precision>(fya - f->fy);
-      ta = keep<Precision>(ta + f->torque);
+    for (std::int32_t k = neighbours_.own_begin(a); k < neighbours_.own_begin(a + 1); ++k) {
+      sx -= pair_fx_[static_cast<std::size_t>(k)];
+      sy -= pair_fy_[static_cast<std::size_t>(k)];
+      if constexpr (Model::needs_rotation) st += pair_ti_[static_cast<std::size_t>(k)];
     }
-    fx[a] = fxa;
-    fy[a] = fya;
+    double fxa = keep<Precision>(sx), fya = keep<Precision>(sy), ta = keep<Precision>(st);
+    while (const ParticleWallForce* f = wall_forces.next_of(a)) add_wall_force(*f, fxa, fya, ta);
+    store_.template data<field::FX>()[a] = fxa;
+    store_.template data<field::FY>()[a] = fya;
     if constexpr (Model::needs_rotation) store_.template data<field::Torque>()[a] = ta;
+  }
+
+  /// One wall's pull `f` added to a particle's force (fx, fy) and torque.
+  INTERPHASE_ALWAYS_INLINE static void add_wall_force(const ParticleWallForce& f, double& fx, double& fy, double& torque) noexcept {
+    fx = keep<Precision>(fx - f.fx);
+    fy = keep<Precision>(fy - f.fy);
+    torque = keep<Precision>(torque + f.torque);
+  }
+
+  /// sum_forces_of's last part for the particles of `mine`, whose gravity and pairs
+  /// pair_phase's scatter added up in their forces and torques: the wall forces of the calling
+  /// thread's scratch (its particles', in particle order).
+  void finish_scattered_forces(IndexRange mine, std::span<const ParticleWallForce> walls) {
+    double* fx = store_.template data<field::FX>();
+    double* fy = store_.template data<field::FY>();
+    [[maybe_unused]] double* torque = nullptr;
+    if constexpr (Model::needs_rotation) torque = store_.template data<field::Torque>();
+    if constexpr (Precision::float_state) {
+      for (std::size_t a = mine.begin; a < mine.end; ++a) {
+        fx[a] = keep<Precision>(fx[a]);
+        fy[a] = keep<Precision>(fy[a]);
+        if constexpr (Model::needs_rotation) torque[a] = keep<Precision>(torque[a]);
+      }
+    }
+    for (const ParticleWallForce& f : walls) {
+      const auto a = static_cast<std::size_t>(f.particle);
+      double t = 0.0;
+      if constexpr (Model::needs_rotation) t = torque[a];
+      add_wall_force(f, fx[a], fy[a], t);
+      if constexpr (Model::needs_rotation) torque[a] = t;
+    }
   }
 
   /// Particle-wall contacts: features found among each particle's candidate segments, springs
