@@ -929,7 +929,7 @@ class World {
         const std::int32_t r0 = std::max(cells.row(ya), 0), r1 = std::min(cells.row(yb), cells.rows() - 1);
         for (std::int32_t row = r0; row <= r1; ++row)
           for (std::int32_t col = c0; col <= c1; ++col)
-            binned.push_back({row * cells.columns() + col, {static_cast<std::int32_t>(w), static_cast<std::int32_t>(s)}});
+            binned.push_back({cells.cell_at(col, row), {static_cast<std::int32_t>(w), static_cast<std::int32_t>(s)}});
       }
     }
     for (const auto& b : binned) ++seg_count[static_cast<std::size_t>(b.first) + 1];
@@ -1095,6 +1095,12 @@ class World {
     team_ = team;
   }
 
+  /// Each thread's largest squared drift (run_between_rebuilds), on a cache line of its own.
+  struct alignas(64) DriftSlot {
+    std::uint64_t squared_bits = 0;
+    double grown = 0.0;  ///< the largest radius growth of the step (run_growing)
+  };
+
   /// How run() left its parallel region: after `steps_done` whole steps, and, if `stale`,
   /// in the middle of the next, drifted and with walls moved, waiting for a rebuild.
   struct RegionEnd {
@@ -1108,18 +1114,18 @@ class World {
   /// contacts, sums, kicks and drift; a thread keeps them from the pairs of one step through
   /// the drift of the next. A step needs one full barrier, after the drift: the pairs read
   /// every position, and every thread takes the rebuild decision from the same numbers, so all
-  /// leave together. The pairs' results are waited for only after a thread has summed the
-  /// particles whose every pair it computed itself (sum_own_then_boundary), by which time the
-  /// others have mostly finished theirs. On this project's VM (9,327 grains, ~105 us a step on
-  /// two threads) each thread waited 3.5-4.1 us a step after the drift and 4.2-4.8 after the
-  /// pairs behind two OpenMP barriers; now 3.2-3.9 and 0.3-0.6 (0.17 the median).
+  /// leave together. The pairs' results are waited for only after a thread has finished the
+  /// step of the particles whose every pair it computed itself, and begun the next
+  /// (end_step_of), by which time the others have mostly finished theirs. On this project's VM
+  /// (9,327 grains, ~105 us a step on two threads) each thread waited 3.5-4.1 us a step after
+  /// the drift and 4.2-4.8 after the pairs behind two OpenMP barriers; with this split barrier
+  /// 3.2-3.9 and 0.3-0.6 (0.17 the median).
   /// Radii grow by `growth` before each step's kick (each thread its own particles; every
   /// thread adds the same largest growth to its copy of growth_since_rebuild_).
   template <class BeforeWallsMove>
   RegionEnd run_between_rebuilds(std::int64_t steps, double growth, BeforeWallsMove& before_walls_move) {
     const ForcePass f = force_pass();
     const int threads = ready_threads();
-    const double half = 0.5 * dt_;
     const bool grows = growth != 1.0;
     RegionEnd end{0, false};
     double wall_drift = 0.0;
@@ -1137,24 +1143,29 @@ class World {
       }
 #pragma omp barrier
       IndexRange mine = pair_balance_.share(f.particles);
-      double busy = 0.0;  // since this thread last counted it
-      // The boundary particles (sum_own_then_boundary) of the share they were found for:
-      // found again when the cut moves (every LoadBalance::window steps at most).
+      // The boundary particles (end_step_of) of the share they were found for: found again
+      // when the cut moves (every LoadBalance::window steps at most).
       std::vector<std::int32_t>& boundary = boundary_scratch_[static_cast<std::size_t>(thread)];
       IndexRange boundary_of{1, 0};
       double growth_seen = growth_since_rebuild_;  // this thread's copy
+      DriftSlot& slot = drift_slots_[static_cast<std::size_t>(thread)];
+      // The first step's growth, kick and drift; end_step_of takes those of the next.
+      double start = omp_get_wtime();
+      if (steps > 0) {
+        slot = {};
+        with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE {
+          f.masses.visit([&](const auto& m) INTERPHASE_ALWAYS_INLINE { begin_step_of(mine, m, growth, slot); });
+        });
+      }
+      double busy = omp_get_wtime() - start;  // since this thread last counted it
       for (std::int64_t s = 0; s < steps; ++s) {
-        double start = omp_get_wtime();
-        // Another thread's pairs read these radii until it arrives after them; this thread
-        // passed its wait for that in the last step's sums.
-        if (grows) drift_slots_[static_cast<std::size_t>(thread)].grown = scale_radii_of(mine, growth);
-        drift_slots_[static_cast<std::size_t>(thread)].squared_bits = kick_and_drift<true>(mine, f.masses, half, dt_);
         if (thread == 0) {
+          start = omp_get_wtime();
           before_walls_move();
           wall_drift = move_walls();
           begin_wall_contacts();
+          busy += omp_get_wtime() - start;
         }
-        busy += omp_get_wtime() - start;
         team_sync_.barrier(thread);
         std::uint64_t worst = 0;
         for (int u = 0; u < nt; ++u) worst = std::max(worst, drift_slots_[static_cast<std::size_t>(u)].squared_bits);
@@ -1179,7 +1190,8 @@ class World {
           find_boundary(mine, {pair_blocks_begin(f, mine.begin), pairs_end}, boundary);
           boundary_of = mine;
         }
-        const double waited = sum_own_then_boundary(f, thread, mine, boundary, half);
+        // The next step's growth, kick and drift too, unless this is the region's last.
+        const double waited = end_step_of(f, thread, mine, boundary, s + 1 < steps ? growth : 0.0, slot);
         busy = omp_get_wtime() - start - waited;
         if (thread == 0) {
           // Every thread has read its cut for this step (before arriving); they read the
@@ -1194,6 +1206,28 @@ class World {
     team_ = team;
     growth_since_rebuild_ = grown_since_rebuild;
     return end;
+  }
+
+  /// The start of a step in run()'s region for particles `share`: radii grown by `growth`
+  /// (none if 1), then kick_and_drift<true>; the largest growth and squared drift go to `slot`
+  /// (as the largest of them and what it holds already). In pieces of 512 particles, so that
+  /// the second half kick before it (end_step_of) leaves them in the first-level cache.
+  template <class Masses>
+  INTERPHASE_ALWAYS_INLINE void begin_step_of(IndexRange share, const Masses& masses, double growth, DriftSlot& slot) {
+    if (growth != 1.0) slot.grown = std::max(slot.grown, scale_radii_of(share, growth));
+    slot.squared_bits = std::max(slot.squared_bits, kick_and_drift<true>(share, masses, 0.5 * dt_, dt_));
+  }
+
+  /// The second half kick of particles `share`, and, if `next_growth` (the next step's
+  /// radius factor) is not 0, the start of the next step (begin_step_of), 512 at a time.
+  template <class Masses>
+  INTERPHASE_ALWAYS_INLINE void kick_and_begin_next(IndexRange share, const Masses& masses, double next_growth, DriftSlot& slot) {
+    constexpr std::size_t piece = 512;
+    for (std::size_t b = share.begin; b < share.end; b += piece) {
+      const IndexRange part{b, std::min(share.end, b + piece)};
+      kick(part, masses, 0.5 * dt_);
+      if (next_growth != 0.0) begin_step_of(part, masses, next_growth, slot);
+    }
   }
 
   /// The first pair the pair blocks of the particles from `a` on begin with (see pair_phase).
@@ -1219,17 +1253,31 @@ class World {
   }
 
   /// Inside run()'s region, once the calling thread has arrived at team_sync_ after computing
-  /// its pairs: the sums and half kick of its particles `mine`. First those whose every pair
-  /// it computed itself, and so added up (pair_phase's scatter), while the other threads may
-  /// still compute theirs (reading positions and velocities of their own particles and of the
-  /// `boundary` ones of the others only); then, once every thread has arrived, the `boundary`
-  /// ones, gathered, and the half kick of all. Each particle's sum is taken as sum_forces takes
-  /// it, bit for bit. Returns the seconds it waited.
-  double sum_own_then_boundary(const ForcePass& f, int thread, IndexRange mine, std::span<const std::int32_t> boundary,
-                               double half) {
+  /// its pairs: the end of the step for its particles `mine` (sums, second half kick) and,
+  /// unless `next_growth` is 0, the start of the next (radii scaled by it, first half kick,
+  /// drift: begin_step_of), its largest growth and drift written to `slot` once every thread
+  /// has read the slots of this step. First for those whose every pair it computed itself, and so
+  /// added up (pair_phase's scatter): no other thread reads them now. Meanwhile the other
+  /// threads may still compute their pairs, reading positions, velocities and radii of their
+  /// own particles and of the `boundary` ones of the others only. Then, once every thread has
+  /// arrived, the `boundary` ones, their sums gathered. Each particle's sum is taken as
+  /// sum_forces takes it, bit for bit. Returns the seconds it waited.
+  double end_step_of(const ForcePass& f, int thread, IndexRange mine, std::span<const std::int32_t> boundary,
+                     double next_growth, DriftSlot& slot) {
     const auto scratch = std::span<const WallScratch>(wall_scratch_).subspan(static_cast<std::size_t>(thread), f.walls ? 1 : 0);
-    // The boundary particles too: their sums are taken again below.
-    finish_scattered_forces(mine, scratch.empty() ? std::span<const ParticleWallForce>() : scratch.front().forces);
+    DriftSlot next;
+    with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE {
+      // The boundary particles' forces too: theirs are taken again below.
+      finish_scattered_forces(mine, scratch.empty() ? std::span<const ParticleWallForce>() : scratch.front().forces);
+      f.masses.visit([&](const auto& m) INTERPHASE_ALWAYS_INLINE {
+        std::size_t a = mine.begin;
+        for (const std::int32_t b : boundary) {
+          kick_and_begin_next({a, static_cast<std::size_t>(b)}, m, next_growth, next);
+          a = static_cast<std::size_t>(b) + 1;
+        }
+        kick_and_begin_next({a, mine.end}, m, next_growth, next);
+      });
+    });
     const double wait_start = omp_get_wtime();
     team_sync_.wait(thread);
     const double waited = omp_get_wtime() - wait_start;
@@ -1237,8 +1285,18 @@ class World {
     with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE {
       WallForceCursor walls(scratch, mine.begin);
       for (const std::int32_t a : boundary) sum_forces_of(static_cast<std::size_t>(a), f.masses, walls);
-      f.masses.visit([&](const auto& m) INTERPHASE_ALWAYS_INLINE { this->kick(mine, m, half); });
+      f.masses.visit([&](const auto& m) INTERPHASE_ALWAYS_INLINE {
+        // By runs of consecutive indices: a vector loop for one particle costs tens of ns.
+        for (std::size_t q = 0; q < boundary.size();) {
+          std::size_t run = q + 1;
+          while (run < boundary.size() && boundary[run] == boundary[run - 1] + 1) ++run;
+          kick_and_begin_next({static_cast<std::size_t>(boundary[q]), static_cast<std::size_t>(boundary[run - 1]) + 1}, m,
+                              next_growth, next);
+          q = run;
+        }
+      });
     });
+    slot = next;
     return waited;
   }
 
@@ -1597,11 +1655,6 @@ class World {
   /// step (run_between_rebuilds).
   LoadBalance pair_balance_, particle_balance_;
   int team_ = 1;  ///< threads the last force phases ran on
-  /// Each thread's largest squared drift (run_between_rebuilds), on a cache line of its own.
-  struct alignas(64) DriftSlot {
-    std::uint64_t squared_bits = 0;
-    double grown = 0.0;  ///< the largest radius growth of the step (run_growing)
-  };
   std::vector<DriftSlot> drift_slots_;
   TeamSync team_sync_;  ///< run()'s barriers
   /// Each thread's particles that wait for other threads' pairs (sum_own_then_boundary).
