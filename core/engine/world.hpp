@@ -929,7 +929,7 @@ class World {
         const std::int32_t r0 = std::max(cells.row(ya), 0), r1 = std::min(cells.row(yb), cells.rows() - 1);
         for (std::int32_t row = r0; row <= r1; ++row)
           for (std::int32_t col = c0; col <= c1; ++col)
-            binned.push_back({cells.cell_at(col, row), {static_cast<std::int32_t>(w), static_cast<std::int32_t>(s)}});
+            binned.push_back({row * cells.columns() + col, {static_cast<std::int32_t>(w), static_cast<std::int32_t>(s)}});
       }
     }
     for (const auto& b : binned) ++seg_count[static_cast<std::size_t>(b.first) + 1];
@@ -1116,10 +1116,11 @@ class World {
   /// every position, and every thread takes the rebuild decision from the same numbers, so all
   /// leave together. The pairs' results are waited for only after a thread has finished the
   /// step of the particles whose every pair it computed itself, and begun the next
-  /// (end_step_of), by which time the others have mostly finished theirs. On this project's VM
-  /// (9,327 grains, ~105 us a step on two threads) each thread waited 3.5-4.1 us a step after
-  /// the drift and 4.2-4.8 after the pairs behind two OpenMP barriers; with this split barrier
-  /// 3.2-3.9 and 0.3-0.6 (0.17 the median).
+  /// (end_step_of), by which time the others have mostly finished theirs. On this project's
+  /// AVX-512 VM (9,327 grains, ~105 us a step on two threads) each thread waited 3.5-4.1 us a
+  /// step after the drift and 4.2-4.8 after the pairs behind two OpenMP barriers, 3.2-3.9 and
+  /// 0.3-0.6 with this split barrier (the sums then gathered after the pairs); on the AVX2 VM
+  /// (~220 us a step) 4.6-7.5 and 1.0-5.2 us, the scattered sums leaving less to do between.
   /// Radii grow by `growth` before each step's kick (each thread its own particles; every
   /// thread adds the same largest growth to its copy of growth_since_rebuild_).
   template <class BeforeWallsMove>
@@ -1208,10 +1209,9 @@ class World {
     return end;
   }
 
-  /// The start of a step in run()'s region for particles `share`: radii grown by `growth`
+  /// The start of a step in run()'s region for particles `share`: radii scaled by `growth`
   /// (none if 1), then kick_and_drift<true>; the largest growth and squared drift go to `slot`
-  /// (as the largest of them and what it holds already). In pieces of 512 particles, so that
-  /// the second half kick before it (end_step_of) leaves them in the first-level cache.
+  /// (as the largest of them and what it holds already).
   template <class Masses>
   INTERPHASE_ALWAYS_INLINE void begin_step_of(IndexRange share, const Masses& masses, double growth, DriftSlot& slot) {
     if (growth != 1.0) slot.grown = std::max(slot.grown, scale_radii_of(share, growth));
@@ -1219,7 +1219,8 @@ class World {
   }
 
   /// The second half kick of particles `share`, and, if `next_growth` (the next step's
-  /// radius factor) is not 0, the start of the next step (begin_step_of), 512 at a time.
+  /// radius factor) is not 0, the start of the next step (begin_step_of): 512 particles at a
+  /// time, so that the second pass finds them in the first-level cache.
   template <class Masses>
   INTERPHASE_ALWAYS_INLINE void kick_and_begin_next(IndexRange share, const Masses& masses, double next_growth, DriftSlot& slot) {
     constexpr std::size_t piece = 512;
@@ -1348,7 +1349,7 @@ class World {
   /// those of the same particles, kept in its scratch.
   /// Returns the end of the pairs it computed (they begin at pair_blocks_begin(pair_share.begin)).
   /// With `scatter`, each block's results are also added to the forces of the share's
-  /// particles (add_pair_forces), which kick_and_drift<true> cleared.
+  /// particles (add_pair_forces), which kick_and_drift<true> restarted.
   INTERPHASE_ALWAYS_INLINE std::size_t pair_phase(const ForcePass& f, int thread, IndexRange pair_share, bool scatter = false) {
     const std::size_t pairs_end = pair_blocks_begin(f, pair_share.end);
     for (std::size_t k = pair_blocks_begin(f, pair_share.begin); k < pairs_end; k += pair_block) {
@@ -1370,10 +1371,10 @@ class World {
 
   /// Adds the results of pairs [begin, end), in pair order, to the forces and torques of the
   /// particles of `mine` among their two: a particle all of whose pairs are added so has
-  /// sum_forces_of's sum of them, bit for bit (from zero, in the same order). Read back while
+  /// sum_forces_of's sum, bit for bit (from gravity's force, in the same order). Read back while
   /// the block is still in the first-level cache, instead of gathered from memory later through
-  /// the reverse list: the sums took 35 % of a step on one thread (AVX2, 9,327 grains), most of
-  /// it on those gathers and the two short loops a particle.
+  /// the reverse list: those sums took 37 % of a step on one thread (AVX2, 9,327 grains), most
+  /// of it on the gathers and the two short loops a particle; these additions take 20 %.
   INTERPHASE_ALWAYS_INLINE void add_pair_forces(const ForcePass& f, IndexRange mine, std::size_t begin, std::size_t end) {
     double* const fx = store_.template data<field::FX>();
     double* const fy = store_.template data<field::FY>();
@@ -1430,7 +1431,7 @@ class World {
   /// The sum onto particle `a` (see sum_forces), its wall forces read from `wall_forces`:
   /// gravity, then the pairs in pair order (those it is the second of, all before its own, then
   /// its own), the order in which pair_phase's scatter adds them (add_pair_forces), then the
-  /// walls (finish_force_of).
+  /// walls.
   INTERPHASE_ALWAYS_INLINE void sum_forces_of(std::size_t a, const ParticleMasses& masses, WallForceCursor& wall_forces) {
     const double m = masses.mass(a);
     double sx = gravity_[0] * m, sy = gravity_[1] * m, st = 0.0;
