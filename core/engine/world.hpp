@@ -1658,7 +1658,7 @@ class World {
   int team_ = 1;  ///< threads the last force phases ran on
   std::vector<DriftSlot> drift_slots_;
   TeamSync team_sync_;  ///< run()'s barriers
-  /// Each thread's particles that wait for other threads' pairs (sum_own_then_boundary).
+  /// Each thread's particles that wait for other threads' pairs (end_step_of).
   std::vector<std::vector<std::int32_t>> boundary_scratch_;
   std::size_t peak_footprint_ = 0;  ///< see peak_footprint_bytes()
 };
