@@ -722,13 +722,10 @@ class World {
   }
 
   /// kick_and_drift of particles [begin, end) with the instruction set and the mass model
-  /// chosen at run time; the bits of the largest squared drift (see the loop below). With
-  /// `RestartForces` the forces the kick read become gravity's and the torques zero, the start
-  /// of the sums pair_phase's scatter adds the pairs to.
-  template <bool RestartForces = false>
+  /// chosen at run time; the bits of the largest squared drift (see the loop below).
   std::uint64_t kick_and_drift(IndexRange share, const ParticleMasses& masses, double h, double dt) {
     return with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE {
-      return masses.visit([&](const auto& m) INTERPHASE_ALWAYS_INLINE { return kick_and_drift<RestartForces>(share, m, h, dt); });
+      return masses.visit([&](const auto& m) INTERPHASE_ALWAYS_INLINE { return kick_and_drift<false>(share, m, h, dt); });
     });
   }
 
@@ -783,7 +780,9 @@ class World {
 
   /// kick_and_drift for particles [begin, end). Returns the bits of the largest squared drift:
   /// non-negative doubles order as their bit patterns do, and an integer max reduction
-  /// vectorises with every compiler (Clang 14 leaves a double one scalar).
+  /// vectorises with every compiler (Clang 14 leaves a double one scalar). With
+  /// `RestartForces` the forces the kick read become gravity's and the torques zero, the start
+  /// of the sums pair_phase's scatter adds the pairs to (run()'s region: begin_step_of).
   template <bool RestartForces, class Masses>
   INTERPHASE_ALWAYS_INLINE std::uint64_t kick_and_drift(IndexRange share, const Masses& masses, double h, double dt) {
     const KickArrays a = kick_arrays();
