@@ -36,6 +36,7 @@ class CellList {
     y0_ = y0;
     nx_ = static_cast<std::int32_t>(width / cell_) + 1;
     ny_ = static_cast<std::int32_t>(height / cell_) + 1;
+    by_columns_ = nx_ > ny_;
     const std::size_t cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
 
     cell_of_.resize(n);
@@ -55,8 +56,20 @@ class CellList {
   [[nodiscard]] std::int32_t cell_index(double x, double y) const noexcept {
     const auto cx = std::clamp(static_cast<std::int32_t>((x - x0_) / cell_), 0, nx_ - 1);
     const auto cy = std::clamp(static_cast<std::int32_t>((y - y0_) / cell_), 0, ny_ - 1);
-    return cy * nx_ + cx;
+    return cell_at(cx, cy);
   }
+  /// The cell in column `cx` and row `cy`. Cells are numbered across the grid's shorter side
+  /// first (column by column in a grid wider than tall), so that particles sorted by cell lie
+  /// in stripes across it: a particle's neighbours in the next stripe are fewer indices away,
+  /// and a cut between two threads' particles runs across the short side, through fewer pairs.
+  /// In the compare-lammps scene (128 mm by 41, two threads) the second thread's particles
+  /// with a pair the first computes (World::end_step_of) fell from 216 to 104 on average, and
+  /// the work it does on them after waiting for the first from 17 to 7-9 us a step (of ~260).
+  [[nodiscard]] std::int32_t cell_at(std::int32_t cx, std::int32_t cy) const noexcept {
+    return by_columns_ ? cx * ny_ + cy : cy * nx_ + cx;
+  }
+  [[nodiscard]] std::int32_t column_of_cell(std::int32_t c) const noexcept { return by_columns_ ? c / ny_ : c % nx_; }
+  [[nodiscard]] std::int32_t row_of_cell(std::int32_t c) const noexcept { return by_columns_ ? c % ny_ : c / nx_; }
   /// Column and row of the cell holding (x, y), unclamped (may lie outside the grid).
   [[nodiscard]] std::int32_t column(double x) const noexcept { return static_cast<std::int32_t>(std::floor((x - x0_) / cell_)); }
   [[nodiscard]] std::int32_t row(double y) const noexcept { return static_cast<std::int32_t>(std::floor((y - y0_) / cell_)); }
@@ -80,6 +93,7 @@ class CellList {
  private:
   double x0_ = 0.0, y0_ = 0.0, cell_ = 1.0;
   std::int32_t nx_ = 1, ny_ = 1;
+  bool by_columns_ = false;  ///< see cell_at
   std::vector<std::int32_t> cell_of_;
   std::vector<std::int32_t> offsets_;
   std::vector<std::int32_t> cursor_;

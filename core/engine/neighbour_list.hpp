@@ -77,12 +77,12 @@ class NeighbourList {
       local.reserve((previous_pairs * (end - begin) / std::max<std::size_t>(n, 1)) * 9 / 8 + 64);
       for (std::size_t a = begin; a < end; ++a) {
         const std::int32_t c = cells.cell_of(a);
-        const std::int32_t cx = c % cells.columns(), cy = c / cells.columns();
+        const std::int32_t cx = cells.column_of_cell(c), cy = cells.row_of_cell(c);
         for (std::int32_t oy = std::max(cy - 1, 0); oy <= std::min(cy + 1, cells.rows() - 1); ++oy) {
           for (std::int32_t ox = std::max(cx - 1, 0); ox <= std::min(cx + 1, cells.columns() - 1); ++ox) {
             // A cell's points are in index order, so those after a are a suffix: found by a
             // search instead of a test per point that fails unpredictably for half of them.
-            const auto points = cells.points(static_cast<std::size_t>(oy * cells.columns() + ox));
+            const auto points = cells.points(static_cast<std::size_t>(cells.cell_at(ox, oy)));
             for (const std::int32_t b : points.subspan(after(points, a))) {
               const double dx = x[static_cast<std::size_t>(b)] - x[a], dy = y[static_cast<std::size_t>(b)] - y[a];
               const double reach = radius[a] + radius[static_cast<std::size_t>(b)] + skin;

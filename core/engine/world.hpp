@@ -928,7 +928,7 @@ class World {
         const std::int32_t r0 = std::max(cells.row(ya), 0), r1 = std::min(cells.row(yb), cells.rows() - 1);
         for (std::int32_t row = r0; row <= r1; ++row)
           for (std::int32_t col = c0; col <= c1; ++col)
-            binned.push_back({row * cells.columns() + col, {static_cast<std::int32_t>(w), static_cast<std::int32_t>(s)}});
+            binned.push_back({cells.cell_at(col, row), {static_cast<std::int32_t>(w), static_cast<std::int32_t>(s)}});
       }
     }
     for (const auto& b : binned) ++seg_count[static_cast<std::size_t>(b.first) + 1];
