@@ -1145,7 +1145,7 @@ class World {
       IndexRange mine = pair_balance_.share(f.particles);
       // The boundary particles (end_step_of) of the share they were found for: found again
       // when the cut moves (every LoadBalance::window steps at most).
-      std::vector<std::int32_t>& boundary = boundary_scratch_[static_cast<std::size_t>(thread)];
+      ThreadBoundary& boundary = boundary_scratch_[static_cast<std::size_t>(thread)];
       IndexRange boundary_of{1, 0};
       double growth_seen = growth_since_rebuild_;  // this thread's copy
       DriftSlot& slot = drift_slots_[static_cast<std::size_t>(thread)];
@@ -1236,10 +1236,23 @@ class World {
     return std::min(f.pairs, (first + pair_block - 1) / pair_block * pair_block);
   }
 
-  /// The particles of `mine` with a pair outside `computed` (ascending): with one cut, the
-  /// calling thread found the wall contacts of all of `mine` but computed the pairs in
-  /// `computed` only (whole blocks, see pair_phase).
-  void find_boundary(IndexRange mine, IndexRange computed, std::vector<std::int32_t>& boundary) const {
+  /// A thread's boundary particles in run()'s region (end_step_of): those of its share with
+  /// a pair another thread computes, whose sums wait for the other threads' pairs; and the
+  /// runs of its particles whose kick and drift wait with them: each boundary particle and any
+  /// gap of fewer than `merge_gap` particles between two, so that a step's kicks before and
+  /// after the wait are a few long vector loops (one costs tens of ns to start, a particle's
+  /// kick and drift 1-2) instead of one per gap.
+  struct ThreadBoundary {
+    static constexpr std::size_t merge_gap = 64;
+    std::vector<std::int32_t> particles;  ///< ascending
+    std::vector<IndexRange> deferred;     ///< ascending, covering `particles`
+  };
+
+  /// The particles of `mine` with a pair outside `computed`, and their runs (ThreadBoundary):
+  /// with one cut, the calling thread found the wall contacts of all of `mine` but computed
+  /// the pairs in `computed` only (whole blocks, see pair_phase).
+  void find_boundary(IndexRange mine, IndexRange computed, ThreadBoundary& out) const {
+    std::vector<std::int32_t>& boundary = out.particles;
     boundary.clear();
     const auto outside = [&](std::int32_t k) { return static_cast<std::size_t>(k) < computed.begin || static_cast<std::size_t>(k) >= computed.end; };
     for (std::size_t a = mine.begin; a < mine.end; ++a) {
@@ -1250,6 +1263,14 @@ class World {
           (!reverse.empty() && (outside(reverse.front()) || outside(reverse.back()))))
         boundary.push_back(static_cast<std::int32_t>(a));
     }
+    out.deferred.clear();
+    for (const std::int32_t b : boundary) {
+      const auto a = static_cast<std::size_t>(b);
+      if (!out.deferred.empty() && a - out.deferred.back().end < ThreadBoundary::merge_gap)
+        out.deferred.back().end = a + 1;
+      else
+        out.deferred.push_back({a, a + 1});
+    }
   }
 
   /// Inside run()'s region, once the calling thread has arrived at team_sync_ after computing
@@ -1259,11 +1280,12 @@ class World {
   /// has read the slots of this step. First for those whose every pair it computed itself, and so
   /// added up (pair_phase's scatter): no other thread reads them now. Meanwhile the other
   /// threads may still compute their pairs, reading positions, velocities and radii of their
-  /// own particles and of the `boundary` ones of the others only. Then, once every thread has
-  /// arrived, the `boundary` ones, their sums gathered. Each particle's sum is taken as
-  /// sum_forces takes it, bit for bit. Returns the seconds it waited.
-  double end_step_of(const ForcePass& f, int thread, IndexRange mine, std::span<const std::int32_t> boundary,
-                     double next_growth, DriftSlot& slot) {
+  /// own particles and of the boundary ones of the others only. Then, once every thread has
+  /// arrived, the `boundary` ones, their sums gathered, and the kicks and drift of its
+  /// deferred runs. Each particle's sum is taken as sum_forces takes it, bit for bit. Returns
+  /// the seconds it waited.
+  double end_step_of(const ForcePass& f, int thread, IndexRange mine, const ThreadBoundary& boundary, double next_growth,
+                     DriftSlot& slot) {
     const auto scratch = std::span<const WallScratch>(wall_scratch_).subspan(static_cast<std::size_t>(thread), f.walls ? 1 : 0);
     DriftSlot next;
     with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE {
@@ -1271,9 +1293,9 @@ class World {
       finish_scattered_forces(mine, scratch.empty() ? std::span<const ParticleWallForce>() : scratch.front().forces);
       f.masses.visit([&](const auto& m) INTERPHASE_ALWAYS_INLINE {
         std::size_t a = mine.begin;
-        for (const std::int32_t b : boundary) {
-          kick_and_begin_next({a, static_cast<std::size_t>(b)}, m, next_growth, next);
-          a = static_cast<std::size_t>(b) + 1;
+        for (const IndexRange run : boundary.deferred) {
+          kick_and_begin_next({a, run.begin}, m, next_growth, next);
+          a = run.end;
         }
         kick_and_begin_next({a, mine.end}, m, next_growth, next);
       });
@@ -1284,16 +1306,9 @@ class World {
     if (thread == 0) join_wall_contacts(f.walls ? omp_get_num_threads() : 0);
     with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE {
       WallForceCursor walls(scratch, mine.begin);
-      for (const std::int32_t a : boundary) sum_forces_of(static_cast<std::size_t>(a), f.masses, walls);
+      for (const std::int32_t a : boundary.particles) sum_forces_of(static_cast<std::size_t>(a), f.masses, walls);
       f.masses.visit([&](const auto& m) INTERPHASE_ALWAYS_INLINE {
-        // By runs of consecutive indices: a vector loop for one particle costs tens of ns.
-        for (std::size_t q = 0; q < boundary.size();) {
-          std::size_t run = q + 1;
-          while (run < boundary.size() && boundary[run] == boundary[run - 1] + 1) ++run;
-          kick_and_begin_next({static_cast<std::size_t>(boundary[q]), static_cast<std::size_t>(boundary[run - 1]) + 1}, m,
-                              next_growth, next);
-          q = run;
-        }
+        for (const IndexRange run : boundary.deferred) kick_and_begin_next(run, m, next_growth, next);
       });
     });
     slot = next;
@@ -1658,7 +1673,7 @@ class World {
   std::vector<DriftSlot> drift_slots_;
   TeamSync team_sync_;  ///< run()'s barriers
   /// Each thread's particles that wait for other threads' pairs (end_step_of).
-  std::vector<std::vector<std::int32_t>> boundary_scratch_;
+  std::vector<ThreadBoundary> boundary_scratch_;
   std::size_t peak_footprint_ = 0;  ///< see peak_footprint_bytes()
 };
 
