@@ -1277,13 +1277,13 @@ class World {
   /// its pairs: the end of the step for its particles `mine` (sums, second half kick) and,
   /// unless `next_growth` is 0, the start of the next (radii scaled by it, first half kick,
   /// drift: begin_step_of), its largest growth and drift written to `slot` once every thread
-  /// has read the slots of this step. First for those whose every pair it computed itself, and so
-  /// added up (pair_phase's scatter): no other thread reads them now. Meanwhile the other
-  /// threads may still compute their pairs, reading positions, velocities and radii of their
-  /// own particles and of the boundary ones of the others only. Then, once every thread has
-  /// arrived, the `boundary` ones, their sums gathered, and the kicks and drift of its
-  /// deferred runs. Each particle's sum is taken as sum_forces takes it, bit for bit. Returns
-  /// the seconds it waited.
+  /// has read the slots of this step. First for those outside `boundary`'s deferred runs, whose
+  /// every pair it computed itself, and so added up (pair_phase's scatter): no other thread
+  /// reads them now. Meanwhile the other threads may still compute their pairs, reading
+  /// positions, velocities and radii of their own particles and of the boundary ones of the
+  /// others only. Then, once every thread has arrived, the boundary particles, their sums
+  /// gathered, and the kicks and drift of the deferred runs. Each particle's sum is taken as
+  /// sum_forces takes it, bit for bit. Returns the seconds it waited.
   double end_step_of(const ForcePass& f, int thread, IndexRange mine, const ThreadBoundary& boundary, double next_growth,
                      DriftSlot& slot) {
     const auto scratch = std::span<const WallScratch>(wall_scratch_).subspan(static_cast<std::size_t>(thread), f.walls ? 1 : 0);
