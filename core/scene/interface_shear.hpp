@@ -100,14 +100,14 @@ class InterfaceShearTest {
     world_.initialise();
     double fraction = spec_.initial_radius_fraction;
     const std::int64_t budget = spec_.max_preparation_steps;
-    std::int64_t s = 0;
+    std::int64_t s = 0;  // the steps taken, so the index of the next
     const double jammed = spec_.jamming_stress_fraction * spec_.normal_stress;
-    // Steps s, s + 1, ... through the next whose index is a multiple of 100.
-    for (; s < budget && fraction < 1.0; ++s) {
-      s += grow_and_run(s, 100, spec_.growth_per_step, fraction, [] {}) - 1;
-      if (s % 100 == 0) {
+    // Steps s, s + 1, ... through the next whose index is a multiple of 100, checked after it.
+    while (s < budget && fraction < 1.0) {
+      s += grow_and_run(s, 100, spec_.growth_per_step, fraction, [] {});
+      if ((s - 1) % 100 == 0) {
         if (mean_wall_stress() >= jammed) break;
-        if (s % 2000 == 0) progress("expanding radii", fraction);
+        if ((s - 1) % 2000 == 0) progress("expanding radii", fraction);
       }
     }
     const double t_p = spec_.d50() * std::sqrt(spec_.density * spec_.density_scaling / spec_.normal_stress);
@@ -115,9 +115,9 @@ class InterfaceShearTest {
     // Growing at `slow`, the sample rises at 2 H slow / dt = 2 H I / t_p (its area grows as r^2
     // in a box of fixed length); the servo may move at four times that.
     const double cap = 8.0 * spec_.preparation_inertial_number / spec_.quasi_static_limit;
-    for (; s < budget && fraction < 1.0; ++s) {
-      s += grow_and_run(s, 2000, slow, fraction, [&] { servo(cap); }) - 1;
-      if (s % 2000 == 0) {
+    while (s < budget && fraction < 1.0) {
+      s += grow_and_run(s, 2000, slow, fraction, [&] { servo(cap); });
+      if ((s - 1) % 2000 == 0) {
         if (mean_wall_stress() >= spec_.expansion_stress_factor * spec_.normal_stress) break;
         progress("growing under the servo", fraction);
       }

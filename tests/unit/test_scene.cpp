@@ -131,6 +131,27 @@ TEST_CASE("After preparation the servo holds the normal stress within 2 %", "[sc
              [&] { return test.shear_displacement() > 2.0e-5; });
 }
 
+TEST_CASE("Preparation reports every step it took, its expansion stages cut short by the wall stress", "[scene][interface]") {
+  InterfaceShearSpec s;
+  s.length = 0.016;
+  s.height = 0.008;
+  s.dead_zone = 0.003;
+  // Stage 1 ends at its first check (every 100 steps) with the grains touching the walls at
+  // all, stage 2 at its first (every 2000) with the grains still short of full size; the
+  // consolidation at the budget.
+  s.jamming_stress_fraction = 1e-9;
+  s.expansion_stress_factor = 1e-9;
+  s.max_preparation_steps = 6000;
+  InterfaceShearTest<FullModel> test(s);
+  test.prepare([](const char*, double) {});
+  const PreparationReport& p = test.preparation();
+  INFO("steps " << p.expansion_steps << " + " << p.consolidation_steps << ", radius fraction " << p.radius_fraction);
+  CHECK(p.radius_fraction < 1.0);
+  CHECK(p.expansion_steps % 2000 == 1);  // stage 2 stopped after its step of index 2000 k
+  CHECK(p.expansion_steps + p.consolidation_steps == test.world().steps());
+  CHECK(p.expansion_steps + p.consolidation_steps == s.max_preparation_steps);
+}
+
 TEST_CASE("A smooth surface mobilises a clearly lower peak stress ratio than a rough one", "[scene][interface][slow]") {
   // R_t/D50 = 0.1 against Simulation A's R_t/D50 = 1 (S_w/D50 = 2), in a small box sheared
   // 0.4 mm: the rough surface interlocks with the grains, the smooth one lets them slide and
