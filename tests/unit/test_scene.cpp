@@ -136,9 +136,9 @@ TEST_CASE("Preparation reports every step it took, its expansion stages cut shor
   s.length = 0.016;
   s.height = 0.008;
   s.dead_zone = 0.003;
-  // Stage 1 ends at its first check (every 100 steps) with the grains touching the walls at
-  // all, stage 2 at its first (every 2000) with the grains still short of full size; the
-  // consolidation at the budget.
+  // Stage 1 ends at the first of its checks (every 100 steps) at which the grains press on the
+  // walls at all, stage 2 at its first check (every 2000) with the grains short of full size,
+  // the consolidation at the budget.
   s.jamming_stress_fraction = 1e-9;
   s.expansion_stress_factor = 1e-9;
   s.max_preparation_steps = 6000;
