@@ -23,10 +23,11 @@ struct Snapshot {
   [[nodiscard]] std::size_t size() const noexcept { return id.size(); }
 };
 
-/// The snapshot of a world's current state (rotation and spin are zero for a model without them).
+/// Overwrites `s` with the snapshot of a world's current state (rotation and spin are zero
+/// for a model without them), in the memory it holds already: a run that keeps its last good
+/// state every hundred steps (the command line's health check) allocates it once.
 template <class World>
-Snapshot snapshot_of(const World& w) {
-  Snapshot s;
+void snapshot_into(const World& w, Snapshot& s) {
   s.time = w.time();
   s.step = w.steps();
   const std::size_t n = w.size();
@@ -53,6 +54,13 @@ Snapshot snapshot_of(const World& w) {
       s.omega[t] = p.template get<field::Omega>()[k];
     }
   }
+}
+
+/// The snapshot of a world's current state (snapshot_into).
+template <class World>
+Snapshot snapshot_of(const World& w) {
+  Snapshot s;
+  snapshot_into(w, s);
   return s;
 }
 

@@ -394,6 +394,59 @@ TEST_CASE("A wall sums the elastic part of its contacts' normal forces and their
   CHECK(w.walls()[1].normal_stiffness == 0.0);
 }
 
+TEST_CASE("The health check's largest overlap and the elastic energy are those of every contact, walls included",
+          "[engine][health]") {
+  // A soft packing of 4,900 grains (some 12,000 listed pairs: its loop runs on every thread)
+  // on a floor one grain is pressed into, the deepest contact of all; the reference goes
+  // through for_each_contact, each contact built whole.
+  auto w = make_world<FullModel>(rubbery(), 0.5, 0.1, 0.3, 0.3);
+  add_random_packing(w, 70, 70, 0.4e-3, 0.5e-3, 0.05, 5.0, 17, 0.9e-3);
+  const double r_deep = 0.5e-3;
+  w.add_particle(9001, 10e-3, -0.5e-3 - r_deep + 0.3 * r_deep, r_deep, 0);
+  w.add_wall(Wall::polyline("floor", {-1e-3, 70e-3}, {-0.5e-3, -0.5e-3}, 0));
+  w.set_time_step(0.2 * w.mode_steps_at_force(w.estimated_working_force()).critical());
+  w.initialise();
+  for (int round = 0; round < 2; ++round) {
+    double worst = 0.0, normal = 0.0, tangential = 0.0;
+    std::size_t deepest = 0, wall_contacts = 0;
+    bool deepest_on_wall = false;
+    w.for_each_contact([&](const auto& c) {
+      if (c.overlap / c.r_min > worst) {
+        worst = c.overlap / c.r_min;
+        deepest = c.i;
+        deepest_on_wall = c.wall >= 0;
+      }
+      const double sd = std::sqrt(c.r_eff * c.overlap);
+      normal += FullModel::normal_slot::energy(c.params, c.overlap, sd);
+      const double k_t = FullModel::tangential_slot::stiffness(c.params, sd);
+      if (k_t > 0.0) tangential += 0.5 * c.spring_t * c.spring_t / k_t;
+      wall_contacts += c.wall >= 0;
+    });
+    INFO("round " << round << ": largest overlap ratio " << worst << ", wall contacts " << wall_contacts);
+    REQUIRE(wall_contacts > 0);
+    const auto deepest_id = w.particles().get<field::Id>()[deepest];
+    if (round == 0) {
+      CHECK(deepest_id == 9001);
+      CHECK(deepest_on_wall);
+      CHECK(worst > 0.25);
+    }
+    for (const int threads : {1, 2}) {
+      omp_set_num_threads(threads);
+      CHECK(w.max_overlap_ratio() == worst);
+      CHECK(w.check_health(worst * 1.01) == worst);
+    }
+    omp_set_num_threads(1);
+    const EnergyReport e = w.energy();
+    CHECK(e.elastic_normal == normal);  // the same contacts in the same order
+    CHECK(e.elastic_tangential == tangential);
+    if (round == 1) CHECK(tangential > 0.0);
+    CHECK_THROWS_WITH(w.check_health(worst * 0.99),
+                      Catch::Contains("particle " + std::to_string(deepest_id) + " (") &&
+                          Catch::Contains(deepest_on_wall ? "against wall 0 (floor)" : " and particle "));
+    w.run(20);  // springs loaded; the deep grain is pushed back and a pair may be the deepest
+  }
+}
+
 TEST_CASE("Every instruction set integrates the same trajectory, with one material or two", "[engine][simd]") {
   // The kicks, the drift and the force sum run in the dispatched copies too (with_kernel_isa),
   // the masses from one coefficient or gathered per material (ParticleMasses::visit).

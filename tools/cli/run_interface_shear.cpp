@@ -301,7 +301,8 @@ class ShearRun {
   double check_health() {
     const auto& world = test_->world();
     const double worst = world.check_health(spec_.max_overlap_fraction);
-    last_good_ = io::snapshot_of(world);
+    if (!last_good_) last_good_.emplace();
+    io::snapshot_into(world, *last_good_);
     last_good_step_ = world.steps();
     return worst;
   }

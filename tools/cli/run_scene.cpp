@@ -131,7 +131,7 @@ int run_with(const scene::SceneSpec& spec, const RunOptions& options) {
   auto check_health = [&] {
     world.check_health();
     audit.check(world);
-    last_good = io::snapshot_of(world);
+    io::snapshot_into(world, last_good);
     last_good_step = world.steps();
   };
   double smallest_critical = world.current_mode_steps().critical();
