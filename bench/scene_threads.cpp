@@ -15,8 +15,13 @@
 // line. A further configuration takes its turns too: one copy of the world on each CPU at
 // once, one thread each, their rates (each timed on its own CPU) added: what the machine gives
 // with every CPU busy (its cores may then run slower, sharing clock limits, caches and
-// memory), against which a thread count as large has its `x all busy`. Errors: a message and
-// exit status 2.
+// memory), against which a thread count as large has its `x all busy`. And the same copies
+// meeting at a barrier once a step, where the threads of one world meet (`copies in
+// lockstep`): a core slowed for a moment (this project's VM shares its cores with others)
+// then holds the other back, as it holds back the threads of one world, so their rate over
+// the free copies' is the most a world whose threads meet every step can get of the machine
+// (a fixed-work-quantum measure of its noise), against which the thread count has its
+// `x lockstep`. Errors: a message and exit status 2.
 #include <omp.h>
 #include <pthread.h>
 #include <sched.h>
@@ -35,6 +40,7 @@
 #include <thread>
 #include <vector>
 
+#include "interphase/core/engine/team_sync.hpp"
 #include "interphase/core/error.hpp"
 #include "interphase/core/scene/build_world.hpp"
 #include "scene_loader.hpp"
@@ -52,11 +58,13 @@ struct Options {
 };
 
 /// One configuration's chunks: `threads` threads, or one thread pinned to `cpu` (>= 0), or
-/// (`all_busy`) one thread on each CPU at once, each stepping its own copy of the world.
+/// (`all_busy`) one thread on each CPU at once, each stepping its own copy of the world, and
+/// with `lockstep` meeting the others at a barrier every step.
 struct CountResult {
   int threads = 0;
   int cpu = -1;
   bool all_busy = false;
+  bool lockstep = false;
   std::int64_t steps = 0;  ///< of each world
   double seconds = 0.0;
   std::vector<double> copy_seconds = {};  ///< all_busy: each copy's own time (the CPUs differ)
@@ -92,25 +100,41 @@ std::vector<CountResult> measure(const scene::SceneSpec& spec, const Options& o)
   std::vector<CountResult> results;
   for (const int c : cpus) results.push_back({1, c});
   for (const int t : o.threads) results.push_back({t, -1});
-  results.push_back({static_cast<int>(cpus.size()), -1, true});
-  results.back().copy_seconds.assign(cpus.size(), 0.0);
+  const int all_cpus = static_cast<int>(cpus.size());
+  results.push_back({all_cpus, -1, true});
+  results.push_back({all_cpus, -1, true, true});
+  for (auto& r : results) r.copy_seconds.assign(r.all_busy ? cpus.size() : 0, 0.0);
   // The copies start from the world's state; each advances in its own turns only, so a scene
   // whose cost changes as it runs is measured a little earlier on them.
-  std::vector<decltype(world)> copies(cpus.size(), world);
-  // Each copy timed on its own thread: the slowest CPU would otherwise set the rate of all.
-  const auto run_all_busy = [&](std::vector<double>& seconds) {
+  std::vector<decltype(world)> free_copies(cpus.size(), world), lockstep_copies(free_copies);
+  TeamSync meeting;
+  // Each copy timed on its own thread: the slowest CPU would otherwise set the rate of all
+  // (in lockstep it does, which is what that configuration measures).
+  const auto run_all_busy = [&](CountResult& r) {
+    auto& copies = r.lockstep ? lockstep_copies : free_copies;
+    meeting.reset(all_cpus);
     std::vector<std::thread> team;
     std::vector<std::exception_ptr> failed(cpus.size());
     for (std::size_t c = 0; c < cpus.size(); ++c)
       team.emplace_back([&, c] {
+        const int me = static_cast<int>(c);
+        std::int64_t met = 0;  // barriers passed: one a step, where run() moves the walls
         try {
           pin_calling_thread({cpus[c]});
           omp_set_num_threads(1);  // this thread's own setting: OpenMP's per-thread ICV
           const auto start = std::chrono::steady_clock::now();
-          copies[c].run(o.chunk);
-          seconds[c] += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          if (r.lockstep)
+            copies[c].run(o.chunk, [&] {
+              meeting.barrier(me);
+              ++met;
+            });
+          else
+            copies[c].run(o.chunk);
+          r.copy_seconds[c] += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         } catch (...) {
           failed[c] = std::current_exception();
+          // The others still meet this one at each of their steps.
+          for (; r.lockstep && met < o.chunk; ++met) meeting.barrier(me);
         }
       });
     for (auto& t : team) t.join();
@@ -125,14 +149,14 @@ std::vector<CountResult> measure(const scene::SceneSpec& spec, const Options& o)
   };
   const auto run_chunk = [&](CountResult& r) {
     if (r.all_busy) {
-      run_all_busy(r.copy_seconds);
+      run_all_busy(r);
       return;
     }
     configure(r);
     world.run(o.chunk);
   };
   for (auto it = results.rbegin(); it != results.rend(); ++it) run_chunk(*it);
-  results.back().copy_seconds.assign(cpus.size(), 0.0);  // the untimed chunks' times
+  for (auto& r : results) r.copy_seconds.assign(r.copy_seconds.size(), 0.0);  // the untimed chunks' times
   while (results.front().steps < steps) {
     for (auto& r : results) {
       const auto start = std::chrono::steady_clock::now();
@@ -171,21 +195,23 @@ int run(const Options& o) {
     return sum;
   };
   std::vector<double> single;  // one thread on each CPU, fastest first
-  double all_busy = 0.0;
+  double all_busy = 0.0, lockstep = 0.0;
   for (const auto& r : results) {
     if (r.cpu >= 0) single.push_back(rate(r));
-    if (r.all_busy) all_busy = rate(r);
+    if (r.all_busy) (r.lockstep ? lockstep : all_busy) = rate(r);
   }
   std::sort(single.begin(), single.end(), std::greater<>());
   double mean = 0.0;
   for (const double r : single) mean += r / static_cast<double>(single.size());
   nlohmann::json line = nlohmann::json::array();
-  std::printf("%-22s %12s %16s %16s %11s %11s\n", "", "M p-steps/s", "x 1 (mean CPU)", "x 1 (fastest)", "efficiency",
-              "x all busy");
+  std::printf("%-22s %12s %16s %16s %11s %11s %11s\n", "", "M p-steps/s", "x 1 (mean CPU)", "x 1 (fastest)",
+              "efficiency", "x all busy", "x lockstep");
   for (const auto& r : results) {
     nlohmann::json row{{"threads", r.threads}, {"particle_steps_per_second", rate(r)}};
-    const std::string name = r.cpu >= 0 ? "1 thread, CPU " + std::to_string(r.cpu)
-                             : r.all_busy ? "1 thread on each CPU" : std::to_string(r.threads) + " threads";
+    const std::string name = r.cpu >= 0   ? "1 thread, CPU " + std::to_string(r.cpu)
+                             : r.lockstep ? "copies in lockstep"
+                             : r.all_busy ? "1 thread on each CPU"
+                                          : std::to_string(r.threads) + " threads";
     std::printf("%-22s %12.2f", name.c_str(), rate(r) / 1e6);
     if (r.cpu >= 0) {
       row["cpu"] = r.cpu;
@@ -193,6 +219,11 @@ int run(const Options& o) {
       row["all_cpus_busy"] = true;
       row["speedup_mean_cpu"] = rate(r) / mean;
       std::printf(" %16.3f", rate(r) / mean);
+      if (r.lockstep) {
+        row["lockstep"] = true;
+        row["of_all_cpus_busy"] = rate(r) / all_busy;
+        std::printf(" %16s %11s %11.3f", "", "", rate(r) / all_busy);
+      }
     } else {
       double best = 0.0;  // the sum of as many CPUs' rates as there are threads, fastest first
       for (std::size_t c = 0; c < std::min(single.size(), static_cast<std::size_t>(r.threads)); ++c) best += single[c];
@@ -202,7 +233,8 @@ int run(const Options& o) {
       std::printf(" %16.3f %16.3f %11.3f", rate(r) / mean, rate(r) / single.front(), rate(r) / best);
       if (static_cast<std::size_t>(r.threads) == single.size()) {
         row["of_all_cpus_busy"] = rate(r) / all_busy;
-        std::printf(" %11.3f", rate(r) / all_busy);
+        row["of_lockstep_copies"] = rate(r) / lockstep;
+        std::printf(" %11.3f %11.3f", rate(r) / all_busy, rate(r) / lockstep);
       }
     }
     std::printf("\n");
