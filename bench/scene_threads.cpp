@@ -17,10 +17,10 @@
 // with every CPU busy (its cores may then run slower, sharing clock limits, caches and
 // memory), against which a thread count as large has its `x all busy`. And the same copies
 // meeting at a barrier once a step, where the threads of one world meet (`copies in
-// lockstep`): a core slowed for a moment (this project's VM shares its cores with others)
-// then holds the other back, as it holds back the threads of one world, so their rate over
-// the free copies' is the most a world whose threads meet every step can get of the machine
-// (a fixed-work-quantum measure of its noise), against which the thread count has its
+// lockstep`): a core slowed for a moment (a virtual machine's cores change speed) then holds
+// the other back, as it holds back the threads of one world, so their rate over the free
+// copies' is what a world whose threads meet every step may hope to get of the machine (a
+// fixed-work-quantum measure of its noise), against which the thread count has its
 // `x lockstep`. Errors: a message and exit status 2.
 #include <omp.h>
 #include <pthread.h>

@@ -409,7 +409,8 @@ class World {
       const double ratio = pair_overlap(x, y, r, i, j) / std::min(r[i], r[j]);
       worst = ratio > worst ? ratio : worst;
     }
-    for_each_touching_wall([&](const WallContact&, std::size_t i, const SegmentContact& g) { worst = std::max(worst, g.overlap / r[i]); });
+    for_each_touching_wall(
+        [&](const WallContact&, std::size_t i, const SegmentContact& g) { worst = std::max(worst, g.overlap / r[i]); });
     return worst;
   }
 

@@ -430,12 +430,13 @@ TEST_CASE("The health check's largest overlap and the elastic energy are those o
       CHECK(deepest_on_wall);
       CHECK(worst > 0.25);
     }
+    const int threads_before = omp_get_max_threads();
     for (const int threads : {1, 2}) {
       omp_set_num_threads(threads);
       CHECK(w.max_overlap_ratio() == worst);
       CHECK(w.check_health(worst * 1.01) == worst);
     }
-    omp_set_num_threads(1);
+    omp_set_num_threads(threads_before);
     const EnergyReport e = w.energy();
     CHECK(e.elastic_normal == normal);  // the same contacts in the same order
     CHECK(e.elastic_tangential == tangential);
