@@ -369,9 +369,8 @@ class World {
     }
     const auto* r = store_.template data<field::Radius>();
     const auto* mat = store_.template data<field::Material>();
-    // Over the touching contacts only, nothing built for them: 200 us on the 9,327-grain
-    // compare scene (one thread, AVX2 VM, a step taking 330) against 310 through
-    // for_each_contact; it runs every hundred steps in the energy audit.
+    // Over the touching contacts, nothing built for them (it runs every hundred steps in the
+    // energy audit).
     const auto add_elastic = [&](const PairParams& p, double overlap, double r_eff, double spring_t) {
       const double s = std::sqrt(r_eff * overlap);
       e.elastic_normal += Model::normal_slot::energy(p, overlap, s);
@@ -392,9 +391,10 @@ class World {
   }
 
   /// The largest overlap as a fraction of the smaller radius of its contact (0 if none
-  /// touches): deepest_contact()'s, in one vector loop over the pairs on every thread (what
-  /// the health check reads every hundred steps: on the 9,327-grain compare scene 53 us on
-  /// one thread of the AVX2 VM against deepest_contact()'s 420, a step taking 330).
+  /// touches): deepest_contact()'s, in one loop over the pairs on every thread (what the
+  /// health check reads every hundred steps: on the 9,327-grain compare scene 100-115 us on
+  /// one thread of the AVX2 VM against deepest_contact()'s 410-480, a step taking 320-390).
+  /// Not `omp simd`: Clang 14 leaves a double max reduction scalar (see kick_and_drift).
   [[nodiscard]] double max_overlap_ratio() const {
     const auto* x = store_.template data<field::X>();
     const auto* y = store_.template data<field::Y>();
@@ -403,7 +403,7 @@ class World {
     const std::int32_t* pj = neighbours_.j();
     const std::size_t pairs = neighbours_.size();
     double worst = 0.0;  // pairs apart give negative ratios
-#pragma omp parallel for simd schedule(static) reduction(max : worst) if (pairs >= parallel_threshold)
+#pragma omp parallel for schedule(static) reduction(max : worst) if (pairs >= parallel_threshold)
     for (std::size_t k = 0; k < pairs; ++k) {
       const auto i = static_cast<std::size_t>(pi[k]), j = static_cast<std::size_t>(pj[k]);
       const double ratio = pair_overlap(x, y, r, i, j) / std::min(r[i], r[j]);
@@ -1056,8 +1056,10 @@ class World {
     std::int32_t wall, feature;
     SegmentContact g;
   };
-  /// What one thread collects of the wall contacts.
-  struct WallScratch {
+  /// What one thread collects of the wall contacts, on cache lines of its own: the threads
+  /// push onto their scratches at once, and the vectors' ends and capacities of two threads
+  /// on one line would travel between their cores at every push.
+  struct alignas(64) WallScratch {
     std::vector<WallContact> contacts;
     std::vector<ParticleWallForce> forces;  ///< one per contact
     std::vector<FoundContact> found;
@@ -1307,8 +1309,8 @@ class World {
   /// runs of its particles whose kick and drift wait with them: each boundary particle and any
   /// gap of fewer than `merge_gap` particles between two, so that a step's kicks before and
   /// after the wait are a few long vector loops (one costs tens of ns to start, a particle's
-  /// kick and drift 1-2) instead of one per gap.
-  struct ThreadBoundary {
+  /// kick and drift 1-2) instead of one per gap. On cache lines of its own, as WallScratch.
+  struct alignas(64) ThreadBoundary {
     static constexpr std::size_t merge_gap = 64;
     std::vector<std::int32_t> particles;  ///< ascending
     std::vector<IndexRange> deferred;     ///< ascending, covering `particles`
