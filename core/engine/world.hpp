@@ -367,26 +367,14 @@ class World {
         e.kinetic_rotation += 0.5 * w * w * masses.inertia(k);
       }
     }
-    const auto* r = store_.template data<field::Radius>();
-    const auto* mat = store_.template data<field::Material>();
-    // Over the touching contacts, nothing built for them (it runs every hundred steps in the
-    // energy audit).
-    const auto add_elastic = [&](const PairParams& p, double overlap, double r_eff, double spring_t) {
-      const double s = std::sqrt(r_eff * overlap);
-      e.elastic_normal += Model::normal_slot::energy(p, overlap, s);
+    for_each_contact([&](const TouchingContact& c) {
+      const double s = std::sqrt(c.r_eff * c.overlap);
+      e.elastic_normal += Model::normal_slot::energy(c.params, c.overlap, s);
       if constexpr (Model::has_friction) {
-        const double k_t = Model::tangential_slot::stiffness(p, s);
-        if (k_t > 0.0) e.elastic_tangential += 0.5 * spring_t * spring_t / k_t;
+        const double k_t = Model::tangential_slot::stiffness(c.params, s);
+        if (k_t > 0.0) e.elastic_tangential += 0.5 * c.spring_t * c.spring_t / k_t;
       }
-    };
-    for_each_touching(
-        [&](std::size_t k, std::size_t i, std::size_t j, double overlap) {
-          add_elastic(table_(static_cast<std::size_t>(mat[i]), static_cast<std::size_t>(mat[j])), overlap,
-                      r[i] * r[j] / (r[i] + r[j]), Model::has_friction ? neighbours_.spring_t()[k] : 0.0);
-        },
-        [&](const WallContact& c, std::size_t i, const SegmentContact& g) {
-          add_elastic(wall_pair_params(c, i), g.overlap, r[i], c.spring_t);
-        });
+    });
     return e;
   }
 
@@ -597,20 +585,26 @@ class World {
   /// Calls f(TouchingContact) for every touching pair and wall contact of the current state.
   template <class F>
   void for_each_contact(F&& f) const {
+    const auto* x = store_.template data<field::X>();
+    const auto* y = store_.template data<field::Y>();
     const auto* r = store_.template data<field::Radius>();
     const auto* mat = store_.template data<field::Material>();
-    for_each_touching(
-        [&](std::size_t k, std::size_t i, std::size_t j, double overlap) {
-          f(TouchingContact{table_(static_cast<std::size_t>(mat[i]), static_cast<std::size_t>(mat[j])), overlap,
-                            r[i] * r[j] / (r[i] + r[j]), std::min(r[i], r[j]),
-                            Model::has_friction ? neighbours_.spring_t()[k] : 0.0,
-                            Model::has_rolling ? neighbours_.spring_r()[k] : 0.0, body_of(i, r[i] - 0.5 * overlap),
-                            body_of(j, r[j] - 0.5 * overlap), -1, i, j});
-        },
-        [&](const WallContact& c, std::size_t i, const SegmentContact& g) {
-          f(TouchingContact{wall_pair_params(c, i), g.overlap, r[i], r[i], c.spring_t, c.spring_r,
-                            body_of(i, r[i] - g.overlap), ContactBody{}, c.wall, i, i});
-        });
+    const std::int32_t* pi = neighbours_.i();
+    const std::int32_t* pj = neighbours_.j();
+    for (std::size_t k = 0; k < neighbours_.size(); ++k) {
+      const auto i = static_cast<std::size_t>(pi[k]), j = static_cast<std::size_t>(pj[k]);
+      const double overlap = pair_overlap(x, y, r, i, j);
+      if (overlap <= 0.0) continue;
+      f(TouchingContact{table_(static_cast<std::size_t>(mat[i]), static_cast<std::size_t>(mat[j])), overlap,
+                        r[i] * r[j] / (r[i] + r[j]), std::min(r[i], r[j]),
+                        Model::has_friction ? neighbours_.spring_t()[k] : 0.0,
+                        Model::has_rolling ? neighbours_.spring_r()[k] : 0.0, body_of(i, r[i] - 0.5 * overlap),
+                        body_of(j, r[j] - 0.5 * overlap), -1, i, j});
+    }
+    for_each_touching_wall([&](const WallContact& c, std::size_t i, const SegmentContact& g) {
+      f(TouchingContact{wall_pair_params(c, i), g.overlap, r[i], r[i], c.spring_t, c.spring_r,
+                        body_of(i, r[i] - g.overlap), ContactBody{}, c.wall, i, i});
+    });
   }
 
   // Accumulation in kernels of tests and benchmarks.
@@ -691,26 +685,8 @@ class World {
     return contact_mode_steps(k_n, k_t, k_r, bi, bj, c);
   }
 
-  /// The touching contacts of the current state, nothing built for them (for_each_contact
-  /// builds each whole): pair(k, i, j, overlap) for every pair k of the list whose particles
-  /// i, j touch (overlap > 0), then wall(c, i, g) for every wall contact c whose feature
-  /// touches its particle i (g: where and how deep).
-  template <class Pair, class WallTouch>
-  void for_each_touching(Pair&& pair, WallTouch&& wall) const {
-    const auto* x = store_.template data<field::X>();
-    const auto* y = store_.template data<field::Y>();
-    const auto* r = store_.template data<field::Radius>();
-    const std::int32_t* pi = neighbours_.i();
-    const std::int32_t* pj = neighbours_.j();
-    for (std::size_t k = 0; k < neighbours_.size(); ++k) {
-      const auto i = static_cast<std::size_t>(pi[k]), j = static_cast<std::size_t>(pj[k]);
-      const double overlap = pair_overlap(x, y, r, i, j);
-      if (overlap > 0.0) pair(k, i, j, overlap);
-    }
-    for_each_touching_wall(wall);
-  }
-
-  /// for_each_touching's wall contacts.
+  /// wall(c, i, g) for every wall contact c whose feature touches its particle i (g: where
+  /// and how deep), nothing built for them.
   template <class WallTouch>
   void for_each_touching_wall(WallTouch&& wall) const {
     const auto* x = store_.template data<field::X>();
