@@ -65,6 +65,24 @@ void full_step(benchmark::State& state) {
   state.counters["rebuilds"] = static_cast<double>(w.statistics().neighbour_rebuilds);
 }
 
+/// What `interphase run` checks every hundred steps (kind 0: the health check's largest
+/// overlap; 1: the energy audit's energies) and every 500 (kind 2: the stiffness monitor's
+/// critical step), against a full step's time above.
+template <int kind>
+void diagnostics(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(1));
+  omp_set_num_threads(threads);
+  auto w = bench::dense_packing<FullModel>(static_cast<std::size_t>(state.range(0)));
+  w.run(20);  // springs loaded
+  for (auto _ : state) {
+    if constexpr (kind == 0) benchmark::DoNotOptimize(w.max_overlap_ratio());
+    if constexpr (kind == 1) benchmark::DoNotOptimize(w.energy());
+    if constexpr (kind == 2) benchmark::DoNotOptimize(w.current_mode_steps());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * state.range(0));
+  state.counters["threads"] = threads;
+}
+
 // ---- the ceiling: what one core can do of the kernel's three kinds of work ----------------
 // bench/ceiling.py combines these with the kernel's counts per pair into an upper bound.
 
@@ -132,5 +150,12 @@ BENCHMARK_TEMPLATE(full_step, FullModel, MixedPrecision)->Args({8000, 1})->Args(
     ->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK_TEMPLATE(full_step, NoRollingModel)->Args({8000, 1})->Args({64000, 1})->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK_TEMPLATE(full_step, FrictionlessModel)->Args({8000, 1})->Args({64000, 1})->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+BENCHMARK_TEMPLATE(diagnostics, 0)->Name("diagnostics/max_overlap_ratio")->ArgsProduct({{64000}, {1, 2}})
+    ->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK_TEMPLATE(diagnostics, 1)->Name("diagnostics/energy")->ArgsProduct({{64000}, {1, 2}})
+    ->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK_TEMPLATE(diagnostics, 2)->Name("diagnostics/current_mode_steps")->ArgsProduct({{64000}, {1, 2}})
+    ->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -32,6 +32,12 @@ struct ModeSteps {
   double tangential = std::numeric_limits<double>::infinity();  ///< stuck contact: translation + rotation
   double rolling = std::numeric_limits<double>::infinity();
   [[nodiscard]] double critical() const noexcept { return std::min({normal, tangential, rolling}); }
+  /// Each mode's step becomes the smaller of its own and `other`'s.
+  void take_smaller(const ModeSteps& other) noexcept {
+    normal = std::min(normal, other.normal);
+    tangential = std::min(tangential, other.tangential);
+    rolling = std::min(rolling, other.rolling);
+  }
 };
 
 namespace detail {

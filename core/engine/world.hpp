@@ -379,39 +379,50 @@ class World {
   }
 
   /// The largest overlap as a fraction of the smaller radius of its contact (0 if none
-  /// touches): deepest_contact()'s, in one loop over the pairs on every thread (what the
-  /// health check reads every hundred steps: on the 9,327-grain compare scene 100-115 us on
-  /// one thread of the AVX2 VM against deepest_contact()'s 410-480, a step taking 320-390).
-  /// Not `omp simd`: Clang 14 leaves a double max reduction scalar (see kick_and_drift).
+  /// touches): deepest_contact()'s, in one vector loop over the pairs on every thread (what the
+  /// health check reads every hundred steps).
   [[nodiscard]] double max_overlap_ratio() const {
+    const std::size_t pairs = neighbours_.size();
+    std::uint64_t worst = 0;
+#pragma omp parallel reduction(max : worst) if (pairs >= parallel_threshold)
+    {
+      const IndexRange share = thread_share(pairs);
+      worst = with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE { return overlap_ratio_bits(share); });
+    }
+    double deepest = std::bit_cast<double>(worst);
+    const auto* r = store_.template data<field::Radius>();
+    for_each_touching_wall([&](const WallContact&, std::size_t i, const SegmentContact& g) {
+      deepest = std::max(deepest, g.overlap / r[i]);
+    });
+    return deepest;
+  }
+
+  /// The critical step of the current contacts (all modes), s: what the stiffness monitor
+  /// compares the time step with. Infinity when nothing touches. The pairs go in one loop on
+  /// every thread (min reductions: the same bits on any thread count; one thread took
+  /// 690-750 us on the 9,327-grain compare scene of the AVX2 VM).
+  [[nodiscard]] ModeSteps current_mode_steps() const {
     const auto* x = store_.template data<field::X>();
     const auto* y = store_.template data<field::Y>();
     const auto* r = store_.template data<field::Radius>();
     const std::int32_t* pi = neighbours_.i();
     const std::int32_t* pj = neighbours_.j();
     const std::size_t pairs = neighbours_.size();
-    double worst = 0.0;  // pairs apart give negative ratios
-#pragma omp parallel for schedule(static) reduction(max : worst) if (pairs >= parallel_threshold)
+    constexpr double none = std::numeric_limits<double>::infinity();
+    double normal = none, tangential = none, rolling = none;
+#pragma omp parallel for schedule(static) reduction(min : normal, tangential, rolling) if (pairs >= parallel_threshold)
     for (std::size_t k = 0; k < pairs; ++k) {
       const auto i = static_cast<std::size_t>(pi[k]), j = static_cast<std::size_t>(pj[k]);
-      const double ratio = pair_overlap(x, y, r, i, j) / std::min(r[i], r[j]);
-      worst = ratio > worst ? ratio : worst;
+      const double overlap = pair_overlap(x, y, r, i, j);
+      if (overlap <= 0.0) continue;
+      const ModeSteps m = modes_of(pair_contact(k, i, j, overlap));
+      normal = std::min(normal, m.normal);
+      tangential = std::min(tangential, m.tangential);
+      rolling = std::min(rolling, m.rolling);
     }
-    for_each_touching_wall(
-        [&](const WallContact&, std::size_t i, const SegmentContact& g) { worst = std::max(worst, g.overlap / r[i]); });
-    return worst;
-  }
-
-
-  /// The critical step of the current contacts (all modes), s: what the stiffness monitor
-  /// compares the time step with. Infinity when nothing touches.
-  [[nodiscard]] ModeSteps current_mode_steps() const {
-    ModeSteps worst;
-    for_each_contact([&](const TouchingContact& c) {
-      const ModeSteps m = modes_of(c.params, std::sqrt(c.r_eff * c.overlap), c.r_eff, c.body_i, c.body_j);
-      worst.normal = std::min(worst.normal, m.normal);
-      worst.tangential = std::min(worst.tangential, m.tangential);
-      worst.rolling = std::min(worst.rolling, m.rolling);
+    ModeSteps worst{normal, tangential, rolling};
+    for_each_touching_wall([&](const WallContact& c, std::size_t i, const SegmentContact& g) {
+      worst.take_smaller(modes_of(wall_contact(c, i, g)));
     });
     return worst;
   }
@@ -439,10 +450,7 @@ class World {
       const double overlap = hertz_overlap_at_force(force, p.e_star, r_eff);
       const ContactBody bi = body(ma, ra, ra - (wall ? overlap : 0.5 * overlap));
       const ContactBody bj = wall ? ContactBody{} : body(mb, rb, rb - 0.5 * overlap);
-      const ModeSteps m = modes_of(p, std::sqrt(r_eff * overlap), r_eff, bi, bj);
-      worst.normal = std::min(worst.normal, m.normal);
-      worst.tangential = std::min(worst.tangential, m.tangential);
-      worst.rolling = std::min(worst.rolling, m.rolling);
+      worst.take_smaller(modes_of(p, std::sqrt(r_eff * overlap), r_eff, bi, bj));
     };
     for (std::size_t a = 0; a < nm; ++a) {
       if (rmax[a] == 0.0) continue;
@@ -573,6 +581,12 @@ class World {
     std::size_t i, j;            ///< the particles' indices (j = i for a wall contact)
   };
 
+  /// The critical steps of one touching contact's modes (what current_mode_steps() takes the
+  /// smallest of).
+  [[nodiscard]] ModeSteps modes_of(const TouchingContact& c) const {
+    return modes_of(c.params, std::sqrt(c.r_eff * c.overlap), c.r_eff, c.body_i, c.body_j);
+  }
+
   /// The touching contact with the largest overlap over its smaller radius, if any touches.
   [[nodiscard]] std::optional<TouchingContact> deepest_contact() const {
     std::optional<TouchingContact> deepest;
@@ -588,23 +602,14 @@ class World {
     const auto* x = store_.template data<field::X>();
     const auto* y = store_.template data<field::Y>();
     const auto* r = store_.template data<field::Radius>();
-    const auto* mat = store_.template data<field::Material>();
     const std::int32_t* pi = neighbours_.i();
     const std::int32_t* pj = neighbours_.j();
     for (std::size_t k = 0; k < neighbours_.size(); ++k) {
       const auto i = static_cast<std::size_t>(pi[k]), j = static_cast<std::size_t>(pj[k]);
       const double overlap = pair_overlap(x, y, r, i, j);
-      if (overlap <= 0.0) continue;
-      f(TouchingContact{table_(static_cast<std::size_t>(mat[i]), static_cast<std::size_t>(mat[j])), overlap,
-                        r[i] * r[j] / (r[i] + r[j]), std::min(r[i], r[j]),
-                        Model::has_friction ? neighbours_.spring_t()[k] : 0.0,
-                        Model::has_rolling ? neighbours_.spring_r()[k] : 0.0, body_of(i, r[i] - 0.5 * overlap),
-                        body_of(j, r[j] - 0.5 * overlap), -1, i, j});
+      if (overlap > 0.0) f(pair_contact(k, i, j, overlap));
     }
-    for_each_touching_wall([&](const WallContact& c, std::size_t i, const SegmentContact& g) {
-      f(TouchingContact{wall_pair_params(c, i), g.overlap, r[i], r[i], c.spring_t, c.spring_r,
-                        body_of(i, r[i] - g.overlap), ContactBody{}, c.wall, i, i});
-    });
+    for_each_touching_wall([&](const WallContact& c, std::size_t i, const SegmentContact& g) { f(wall_contact(c, i, g)); });
   }
 
   // Accumulation in kernels of tests and benchmarks.
@@ -683,6 +688,30 @@ class World {
       }
     }
     return contact_mode_steps(k_n, k_t, k_r, bi, bj, c);
+  }
+
+  /// Listed pair k of particles i and j, overlapping by `overlap` > 0, whole.
+  [[nodiscard]] TouchingContact pair_contact(std::size_t k, std::size_t i, std::size_t j, double overlap) const {
+    const auto* r = store_.template data<field::Radius>();
+    const auto* mat = store_.template data<field::Material>();
+    return {table_(static_cast<std::size_t>(mat[i]), static_cast<std::size_t>(mat[j])),
+            overlap,
+            r[i] * r[j] / (r[i] + r[j]),
+            std::min(r[i], r[j]),
+            Model::has_friction ? neighbours_.spring_t()[k] : 0.0,
+            Model::has_rolling ? neighbours_.spring_r()[k] : 0.0,
+            body_of(i, r[i] - 0.5 * overlap),
+            body_of(j, r[j] - 0.5 * overlap),
+            -1,
+            i,
+            j};
+  }
+
+  /// Wall contact c of particle i, touching as g says, whole.
+  [[nodiscard]] TouchingContact wall_contact(const WallContact& c, std::size_t i, const SegmentContact& g) const {
+    const double radius = store_.template data<field::Radius>()[i];
+    return {wall_pair_params(c, i), g.overlap, radius, radius, c.spring_t, c.spring_r, body_of(i, radius - g.overlap),
+            ContactBody{}, c.wall, i, i};
   }
 
   /// wall(c, i, g) for every wall contact c whose feature touches its particle i (g: where
@@ -785,6 +814,25 @@ class World {
       r[k] *= factor;
     }
     return grown;
+  }
+
+  /// The bits of the largest overlap over the smaller radius of pairs [begin, end), pairs
+  /// apart counting as 0: non-negative doubles order as their bit patterns do, and an integer
+  /// max reduction vectorises with every compiler (see kick_and_drift).
+  INTERPHASE_ALWAYS_INLINE std::uint64_t overlap_ratio_bits(IndexRange pairs) const noexcept {
+    const auto* x = store_.template data<field::X>();
+    const auto* y = store_.template data<field::Y>();
+    const auto* r = store_.template data<field::Radius>();
+    const std::int32_t* pi = neighbours_.i();
+    const std::int32_t* pj = neighbours_.j();
+    std::uint64_t worst = 0;
+#pragma omp simd reduction(max : worst)
+    for (std::size_t k = pairs.begin; k < pairs.end; ++k) {
+      const auto i = static_cast<std::size_t>(pi[k]), j = static_cast<std::size_t>(pj[k]);
+      const double ratio = pair_overlap(x, y, r, i, j) / std::min(r[i], r[j]);
+      worst = std::max(worst, std::bit_cast<std::uint64_t>(ratio > 0.0 ? ratio : 0.0));
+    }
+    return worst;
   }
 
   /// The largest distance a particle may lie from where it was at the last rebuild, from the

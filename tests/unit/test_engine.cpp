@@ -394,7 +394,7 @@ TEST_CASE("A wall sums the elastic part of its contacts' normal forces and their
   CHECK(w.walls()[1].normal_stiffness == 0.0);
 }
 
-TEST_CASE("The health check's largest overlap and the elastic energy are those of every contact, walls included",
+TEST_CASE("The health check's largest overlap, the elastic energy and the stiffness monitor's critical step are those of every contact, walls included",
           "[engine][health]") {
   // A soft packing of 4,900 grains (some 12,000 listed pairs: its loop runs on every thread)
   // on a floor one grain is pressed into, the deepest contact of all; the reference goes
@@ -410,7 +410,9 @@ TEST_CASE("The health check's largest overlap and the elastic energy are those o
     double worst = 0.0, normal = 0.0, tangential = 0.0;
     std::size_t deepest = 0, wall_contacts = 0;
     bool deepest_on_wall = false;
+    ModeSteps stiffest;
     w.for_each_contact([&](const auto& c) {
+      stiffest.take_smaller(w.modes_of(c));
       if (c.overlap / c.r_min > worst) {
         worst = c.overlap / c.r_min;
         deepest = c.i;
@@ -431,10 +433,15 @@ TEST_CASE("The health check's largest overlap and the elastic energy are those o
       CHECK(worst > 0.25);
     }
     const int threads_before = omp_get_max_threads();
-    for (const int threads : {1, 2}) {
+    REQUIRE(stiffest.critical() < std::numeric_limits<double>::infinity());
+    for (const int threads : {1, 2, 3}) {
       omp_set_num_threads(threads);
       CHECK(w.max_overlap_ratio() == worst);
       CHECK(w.check_health(worst * 1.01) == worst);
+      const ModeSteps modes = w.current_mode_steps();  // the stiffness monitor's
+      CHECK(modes.normal == stiffest.normal);
+      CHECK(modes.tangential == stiffest.tangential);
+      CHECK(modes.rolling == stiffest.rolling);
     }
     omp_set_num_threads(threads_before);
     const EnergyReport e = w.energy();
