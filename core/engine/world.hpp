@@ -56,6 +56,14 @@ struct EnergyReport {
   [[nodiscard]] double total() const noexcept {
     return kinetic() + elastic_normal + elastic_tangential + gravity_potential;
   }
+  EnergyReport& operator+=(const EnergyReport& o) noexcept {
+    kinetic_translation += o.kinetic_translation;
+    kinetic_rotation += o.kinetic_rotation;
+    elastic_normal += o.elastic_normal;
+    elastic_tangential += o.elastic_tangential;
+    gravity_potential += o.gravity_potential;
+    return *this;
+  }
 };
 
 /// A contact of a particle with one feature of a wall, with its springs. Kept from step to
@@ -351,29 +359,23 @@ class World {
   /// springs carried across it, each thread's new pairs and the cells), or the state after.
   [[nodiscard]] std::size_t peak_footprint_bytes() const noexcept { return std::max(peak_footprint_, footprint_bytes()); }
 
+  /// The energies of the current state (what the energy audit reads every hundred steps). The
+  /// sums go over fixed blocks of particles and of pairs, on every thread, each block's from
+  /// zero in order and the blocks' then in order: the same bits on any thread count.
   [[nodiscard]] EnergyReport energy() const {
+    constexpr std::size_t block = 1024;
+    const std::size_t n = size(), pairs = neighbours_.size();
+    const std::size_t particle_blocks = (n + block - 1) / block, pair_blocks = (pairs + block - 1) / block;
+    std::vector<EnergyReport> part(particle_blocks + pair_blocks);
+    const auto range = [&](std::size_t b, std::size_t end) { return IndexRange{b * block, std::min(end, (b + 1) * block)}; };
+#pragma omp parallel for schedule(static) if (std::max(n, pairs) >= parallel_threshold)
+    for (std::size_t b = 0; b < part.size(); ++b)
+      part[b] = b < particle_blocks ? particle_energy(range(b, n)) : pair_energy(range(b - particle_blocks, pairs));
     EnergyReport e;
-    const auto* x = store_.template data<field::X>();
-    const auto* y = store_.template data<field::Y>();
-    const auto* vx = store_.template data<field::VX>();
-    const auto* vy = store_.template data<field::VY>();
-    const ParticleMasses masses = particle_masses();
-    for (std::size_t k = 0; k < size(); ++k) {
-      const double m = masses.mass(k);
-      e.kinetic_translation += 0.5 * m * (vx[k] * vx[k] + vy[k] * vy[k]);
-      e.gravity_potential -= m * (gravity_[0] * x[k] + gravity_[1] * y[k]);
-      if constexpr (Model::needs_rotation) {
-        const double w = store_.template data<field::Omega>()[k];
-        e.kinetic_rotation += 0.5 * w * w * masses.inertia(k);
-      }
-    }
-    for_each_contact([&](const TouchingContact& c) {
-      const double s = std::sqrt(c.r_eff * c.overlap);
-      e.elastic_normal += Model::normal_slot::energy(c.params, c.overlap, s);
-      if constexpr (Model::has_friction) {
-        const double k_t = Model::tangential_slot::stiffness(c.params, s);
-        if (k_t > 0.0) e.elastic_tangential += 0.5 * c.spring_t * c.spring_t / k_t;
-      }
+    for (const EnergyReport& p : part) e += p;
+    for_each_touching_wall([&](const WallContact& c, std::size_t i, const SegmentContact& g) {
+      const double radius = store_.template data<field::Radius>()[i];
+      add_elastic_energy(e, wall_pair_params(c, i), g.overlap, radius, c.spring_t);
     });
     return e;
   }
@@ -814,6 +816,54 @@ class World {
       r[k] *= factor;
     }
     return grown;
+  }
+
+  /// Kinetic energies and gravity's potential of particles `share` (energy()).
+  [[nodiscard]] EnergyReport particle_energy(IndexRange share) const {
+    EnergyReport e;
+    const auto* x = store_.template data<field::X>();
+    const auto* y = store_.template data<field::Y>();
+    const auto* vx = store_.template data<field::VX>();
+    const auto* vy = store_.template data<field::VY>();
+    const ParticleMasses masses = particle_masses();
+    for (std::size_t k = share.begin; k < share.end; ++k) {
+      const double m = masses.mass(k);
+      e.kinetic_translation += 0.5 * m * (vx[k] * vx[k] + vy[k] * vy[k]);
+      e.gravity_potential -= m * (gravity_[0] * x[k] + gravity_[1] * y[k]);
+      if constexpr (Model::needs_rotation) {
+        const double w = store_.template data<field::Omega>()[k];
+        e.kinetic_rotation += 0.5 * w * w * masses.inertia(k);
+      }
+    }
+    return e;
+  }
+
+  /// Elastic energies of the touching pairs among listed pairs `pairs` (energy()).
+  [[nodiscard]] EnergyReport pair_energy(IndexRange pairs) const {
+    EnergyReport e;
+    const auto* x = store_.template data<field::X>();
+    const auto* y = store_.template data<field::Y>();
+    const auto* r = store_.template data<field::Radius>();
+    const auto* mat = store_.template data<field::Material>();
+    for (std::size_t k = pairs.begin; k < pairs.end; ++k) {
+      const auto i = static_cast<std::size_t>(neighbours_.i()[k]), j = static_cast<std::size_t>(neighbours_.j()[k]);
+      const double overlap = pair_overlap(x, y, r, i, j);
+      if (overlap <= 0.0) continue;
+      add_elastic_energy(e, table_(static_cast<std::size_t>(mat[i]), static_cast<std::size_t>(mat[j])), overlap,
+                         r[i] * r[j] / (r[i] + r[j]), Model::has_friction ? neighbours_.spring_t()[k] : 0.0);
+    }
+    return e;
+  }
+
+  /// Adds a contact's elastic energies to `e`: the Hertz energy of its overlap, and
+  /// F_s^2 / (2 k_t) of its tangential spring.
+  static void add_elastic_energy(EnergyReport& e, const PairParams& p, double overlap, double r_eff, double spring_t) {
+    const double s = std::sqrt(r_eff * overlap);
+    e.elastic_normal += Model::normal_slot::energy(p, overlap, s);
+    if constexpr (Model::has_friction) {
+      const double k_t = Model::tangential_slot::stiffness(p, s);
+      if (k_t > 0.0) e.elastic_tangential += 0.5 * spring_t * spring_t / k_t;
+    }
   }
 
   /// The bits of the largest overlap over the smaller radius of pairs [begin, end), pairs

@@ -394,9 +394,9 @@ TEST_CASE("A wall sums the elastic part of its contacts' normal forces and their
   CHECK(w.walls()[1].normal_stiffness == 0.0);
 }
 
-TEST_CASE("The health check's largest overlap, the elastic energy and the stiffness monitor's critical step are those of every contact, walls included",
+TEST_CASE("The health check's overlap, the energies and the stiffness monitor's step are those of every contact, walls included, on any thread count",
           "[engine][health]") {
-  // A soft packing of 4,900 grains (some 12,000 listed pairs: its loop runs on every thread)
+  // A soft packing of 4,900 grains (some 12,000 listed pairs: its loops run on every thread)
   // on a floor one grain is pressed into, the deepest contact of all; the reference goes
   // through for_each_contact, each contact built whole.
   auto w = make_world<FullModel>(rubbery(), 0.5, 0.1, 0.3, 0.3);
@@ -432,8 +432,23 @@ TEST_CASE("The health check's largest overlap, the elastic energy and the stiffn
       CHECK(deepest_on_wall);
       CHECK(worst > 0.25);
     }
+    double kinetic = 0.0, rotation = 0.0;
+    const ParticleMasses masses = w.particle_masses();
+    const auto& ps = w.particles();
+    for (std::size_t k = 0; k < w.size(); ++k) {
+      const double vx = ps.get<field::VX>()[k], vy = ps.get<field::VY>()[k], omega = ps.get<field::Omega>()[k];
+      kinetic += 0.5 * masses.mass(k) * (vx * vx + vy * vy);
+      rotation += 0.5 * masses.inertia(k) * omega * omega;
+    }
     const int threads_before = omp_get_max_threads();
     REQUIRE(stiffest.critical() < std::numeric_limits<double>::infinity());
+    omp_set_num_threads(1);
+    const EnergyReport one = w.energy();
+    // Summed in blocks: round-off apart from the sums in one line, the same bits on any thread count.
+    CHECK_THAT(one.elastic_normal, WithinRel(normal, 1e-12));
+    CHECK_THAT(one.elastic_tangential, WithinRel(tangential, 1e-12));
+    CHECK_THAT(one.kinetic_translation, WithinRel(kinetic, 1e-12));
+    CHECK_THAT(one.kinetic_rotation, WithinRel(rotation, 1e-12));
     for (const int threads : {1, 2, 3}) {
       omp_set_num_threads(threads);
       CHECK(w.max_overlap_ratio() == worst);
@@ -442,12 +457,15 @@ TEST_CASE("The health check's largest overlap, the elastic energy and the stiffn
       CHECK(modes.normal == stiffest.normal);
       CHECK(modes.tangential == stiffest.tangential);
       CHECK(modes.rolling == stiffest.rolling);
+      const EnergyReport e = w.energy();
+      CHECK(e.elastic_normal == one.elastic_normal);
+      CHECK(e.elastic_tangential == one.elastic_tangential);
+      CHECK(e.kinetic_translation == one.kinetic_translation);
+      CHECK(e.kinetic_rotation == one.kinetic_rotation);
+      CHECK(e.gravity_potential == one.gravity_potential);
     }
     omp_set_num_threads(threads_before);
-    const EnergyReport e = w.energy();
-    CHECK(e.elastic_normal == normal);  // the same contacts in the same order
-    CHECK(e.elastic_tangential == tangential);
-    if (round == 1) CHECK(tangential > 0.0);
+    if (round == 1) CHECK((tangential > 0.0 && kinetic > 0.0 && rotation > 0.0));
     CHECK_THROWS_WITH(w.check_health(worst * 0.99),
                       Catch::Contains("particle " + std::to_string(deepest_id) + " (") &&
                           Catch::Contains(deepest_on_wall ? "against wall 0 (floor)" : " and particle "));
