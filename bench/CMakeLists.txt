@@ -14,12 +14,12 @@ if(TARGET interphase_cli)
 endif()
 if(TARGET bench_scene_threads AND INTERPHASE_BUILD_TESTS)
   # Smoke tests (no timing asserted): it runs a generic scene and prints its JSON line (each
-  # configuration's row, the copies in lockstep last), and it refuses an interface shear scene
-  # with a message.
+  # configuration's row, the copies in lockstep last but the line's crossing between two CPUs,
+  # which needs two), and it refuses an interface shear scene with a message.
   add_test(NAME bench_scene_threads_smoke
            COMMAND bench_scene_threads "${PROJECT_SOURCE_DIR}/tools/scenes/settling.toml" --steps 20 --chunk 10)
   set_tests_properties(bench_scene_threads_smoke PROPERTIES
-    PASS_REGULAR_EXPRESSION "\"efficiency\":[0-9.e+-]+,(\"of_all_cpus_busy\":[0-9.e+-]+,\"of_lockstep_copies\":[0-9.e+-]+,)?\"particle_steps_per_second\":[0-9.e+-]+,\"speedup_fastest_cpu\":[^}]*},{\"all_cpus_busy\":true,\"particle_steps_per_second\":[0-9.e+-]+,[^}]*},{\"all_cpus_busy\":true,\"lockstep\":true,\"of_all_cpus_busy\":[0-9.e+-]+,\"particle_steps_per_second\":[0-9.e+-]+")
+    PASS_REGULAR_EXPRESSION "\"efficiency\":[0-9.e+-]+,(\"of_all_cpus_busy\":[0-9.e+-]+,\"of_lockstep_copies\":[0-9.e+-]+,)?\"particle_steps_per_second\":[0-9.e+-]+,\"speedup_fastest_cpu\":[^}]*},{\"all_cpus_busy\":true,\"particle_steps_per_second\":[0-9.e+-]+,[^}]*},{\"all_cpus_busy\":true,\"lockstep\":true,\"of_all_cpus_busy\":[0-9.e+-]+,\"particle_steps_per_second\":[0-9.e+-]+[^}]*},{\"cpus\":\\[[0-9]+,[0-9]+\\],\"line_transfer_ns\":\\[[0-9.e+-]+,[0-9.e+-]+\\]}]")
   add_test(NAME bench_scene_threads_refuses_shear
            COMMAND bench_scene_threads "${PROJECT_SOURCE_DIR}/tools/scenes/demo.toml")
   set_tests_properties(bench_scene_threads_refuses_shear PROPERTIES

@@ -21,13 +21,17 @@
 // the other back, as it holds back the threads of one world, so their rate over the free
 // copies' is what a world whose threads meet every step may hope to get of the machine (a
 // fixed-work-quantum measure of its noise), against which the thread count has its
-// `x lockstep`. Errors: a message and exit status 2.
+// `x lockstep`. Last, how long a cache line takes to cross between the first two CPUs, timed
+// before and after the chunks (JSON: a last row with `line_transfer_ns`): where the host put a
+// virtual machine's CPUs changes it several times over, and two threads' scaling with it.
+// Errors: a message and exit status 2.
 #include <omp.h>
 #include <pthread.h>
 #include <sched.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <functional>
 #include <stdexcept>
@@ -87,6 +91,35 @@ void pin_calling_thread(const std::vector<int>& cpus) {
   CPU_ZERO(&set);
   for (const int c : cpus) CPU_SET(c, &set);
   if (pthread_setaffinity_np(pthread_self(), sizeof set, &set) != 0) throw std::runtime_error("cannot pin the thread");
+}
+
+/// How long a cache line takes to cross from CPU `a` to CPU `b` and back, halved, ns: two
+/// threads pinned there pass a counter back and forth. Where a virtual machine's CPUs lie
+/// decides it (on this project's machines 50 ns on one host's placement, 190-200 ns on
+/// another's), and with it what lines that cross cores every step cost two threads.
+double line_transfer_ns(int a, int b) {
+  struct alignas(64) Ball {
+    std::atomic<std::int64_t> count{0};
+  } ball;
+  constexpr std::int64_t round_trips = 200000;
+  std::thread other([&] {
+    pin_calling_thread({b});
+    for (std::int64_t k = 1; k < 2 * round_trips; k += 2) {
+      while (ball.count.load(std::memory_order_acquire) != k) {
+      }
+      ball.count.store(k + 1, std::memory_order_release);
+    }
+  });
+  pin_calling_thread({a});
+  const auto start = std::chrono::steady_clock::now();
+  for (std::int64_t k = 0; k < 2 * round_trips; k += 2) {
+    ball.count.store(k + 1, std::memory_order_release);
+    while (ball.count.load(std::memory_order_acquire) != k + 2) {
+    }
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  other.join();
+  return seconds / static_cast<double>(2 * round_trips) * 1e9;
 }
 
 template <class Model>
@@ -179,12 +212,22 @@ int run(const Options& o) {
   if (spec.interface_shear)
     throw InputError(o.scene + ": an interface shear scene prepares its sample first; give a generic scene "
                      "(bench/compare-lammps writes one)");
+  // The line's crossing before and after the timed chunks, between the first two CPUs.
+  const std::vector<int> cpus = allowed_cpus();
+  std::vector<double> crossing;
+  const auto time_crossing = [&] {
+    if (cpus.size() < 2) return;
+    crossing.push_back(line_transfer_ns(cpus[0], cpus[1]));
+    pin_calling_thread(cpus);
+  };
+  time_crossing();
   std::vector<CountResult> results;
   switch (scene::choose_bundle(spec)) {
     case scene::ModelBundle::full: results = measure<FullModel>(spec, o); break;
     case scene::ModelBundle::no_rolling: results = measure<NoRollingModel>(spec, o); break;
     case scene::ModelBundle::frictionless: results = measure<FrictionlessModel>(spec, o); break;
   }
+  time_crossing();
   const double n = static_cast<double>(spec.particles.size());
   // All busy: the copies' own rates added.
   const auto rate = [&](const CountResult& r) {
@@ -239,6 +282,11 @@ int run(const Options& o) {
     }
     std::printf("\n");
     line.push_back(row);
+  }
+  if (!crossing.empty()) {
+    std::printf("a cache line crosses between CPUs %d and %d in %.0f ns before the chunks, %.0f ns after\n", cpus[0],
+                cpus[1], crossing.front(), crossing.back());
+    line.push_back({{"line_transfer_ns", crossing}, {"cpus", {cpus[0], cpus[1]}}});
   }
   std::printf("%s\n", line.dump().c_str());
   return 0;
