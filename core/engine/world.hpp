@@ -404,23 +404,18 @@ class World {
   /// every thread (min reductions: the same bits on any thread count; one thread took
   /// 690-750 us on the 9,327-grain compare scene of the AVX2 VM).
   [[nodiscard]] ModeSteps current_mode_steps() const {
-    const auto* x = store_.template data<field::X>();
-    const auto* y = store_.template data<field::Y>();
-    const auto* r = store_.template data<field::Radius>();
-    const std::int32_t* pi = neighbours_.i();
-    const std::int32_t* pj = neighbours_.j();
     const std::size_t pairs = neighbours_.size();
     constexpr double none = std::numeric_limits<double>::infinity();
     double normal = none, tangential = none, rolling = none;
-#pragma omp parallel for schedule(static) reduction(min : normal, tangential, rolling) if (pairs >= parallel_threshold)
-    for (std::size_t k = 0; k < pairs; ++k) {
-      const auto i = static_cast<std::size_t>(pi[k]), j = static_cast<std::size_t>(pj[k]);
-      const double overlap = pair_overlap(x, y, r, i, j);
-      if (overlap <= 0.0) continue;
-      const ModeSteps m = modes_of(pair_contact(k, i, j, overlap));
-      normal = std::min(normal, m.normal);
-      tangential = std::min(tangential, m.tangential);
-      rolling = std::min(rolling, m.rolling);
+#pragma omp parallel reduction(min : normal, tangential, rolling) if (pairs >= parallel_threshold)
+    {
+      ModeSteps mine;
+      for_each_touching_pair(thread_share(pairs), [&](std::size_t k, std::size_t i, std::size_t j, double overlap) {
+        mine.take_smaller(modes_of(pair_contact(k, i, j, overlap)));
+      });
+      normal = mine.normal;
+      tangential = mine.tangential;
+      rolling = mine.rolling;
     }
     ModeSteps worst{normal, tangential, rolling};
     for_each_touching_wall([&](const WallContact& c, std::size_t i, const SegmentContact& g) {
@@ -601,16 +596,9 @@ class World {
   /// Calls f(TouchingContact) for every touching pair and wall contact of the current state.
   template <class F>
   void for_each_contact(F&& f) const {
-    const auto* x = store_.template data<field::X>();
-    const auto* y = store_.template data<field::Y>();
-    const auto* r = store_.template data<field::Radius>();
-    const std::int32_t* pi = neighbours_.i();
-    const std::int32_t* pj = neighbours_.j();
-    for (std::size_t k = 0; k < neighbours_.size(); ++k) {
-      const auto i = static_cast<std::size_t>(pi[k]), j = static_cast<std::size_t>(pj[k]);
-      const double overlap = pair_overlap(x, y, r, i, j);
-      if (overlap > 0.0) f(pair_contact(k, i, j, overlap));
-    }
+    for_each_touching_pair({0, neighbours_.size()}, [&](std::size_t k, std::size_t i, std::size_t j, double overlap) {
+      f(pair_contact(k, i, j, overlap));
+    });
     for_each_touching_wall([&](const WallContact& c, std::size_t i, const SegmentContact& g) { f(wall_contact(c, i, g)); });
   }
 
@@ -714,6 +702,22 @@ class World {
     const double radius = store_.template data<field::Radius>()[i];
     return {wall_pair_params(c, i), g.overlap, radius, radius, c.spring_t, c.spring_r, body_of(i, radius - g.overlap),
             ContactBody{}, c.wall, i, i};
+  }
+
+  /// pair(k, i, j, overlap) for every listed pair k in `pairs` whose particles i and j touch
+  /// (overlap > 0), in order, nothing built for them.
+  template <class Pair>
+  void for_each_touching_pair(IndexRange pairs, Pair&& pair) const {
+    const auto* x = store_.template data<field::X>();
+    const auto* y = store_.template data<field::Y>();
+    const auto* r = store_.template data<field::Radius>();
+    const std::int32_t* pi = neighbours_.i();
+    const std::int32_t* pj = neighbours_.j();
+    for (std::size_t k = pairs.begin; k < pairs.end; ++k) {
+      const auto i = static_cast<std::size_t>(pi[k]), j = static_cast<std::size_t>(pj[k]);
+      const double overlap = pair_overlap(x, y, r, i, j);
+      if (overlap > 0.0) pair(k, i, j, overlap);
+    }
   }
 
   /// wall(c, i, g) for every wall contact c whose feature touches its particle i (g: where
@@ -841,17 +845,12 @@ class World {
   /// Elastic energies of the touching pairs among listed pairs `pairs` (energy()).
   [[nodiscard]] EnergyReport pair_energy(IndexRange pairs) const {
     EnergyReport e;
-    const auto* x = store_.template data<field::X>();
-    const auto* y = store_.template data<field::Y>();
     const auto* r = store_.template data<field::Radius>();
     const auto* mat = store_.template data<field::Material>();
-    for (std::size_t k = pairs.begin; k < pairs.end; ++k) {
-      const auto i = static_cast<std::size_t>(neighbours_.i()[k]), j = static_cast<std::size_t>(neighbours_.j()[k]);
-      const double overlap = pair_overlap(x, y, r, i, j);
-      if (overlap <= 0.0) continue;
+    for_each_touching_pair(pairs, [&](std::size_t k, std::size_t i, std::size_t j, double overlap) {
       add_elastic_energy(e, table_(static_cast<std::size_t>(mat[i]), static_cast<std::size_t>(mat[j])), overlap,
                          r[i] * r[j] / (r[i] + r[j]), Model::has_friction ? neighbours_.spring_t()[k] : 0.0);
-    }
+    });
     return e;
   }
 
