@@ -38,20 +38,16 @@ class TeamSync {
 
   /// Until every other thread has arrived as often as the caller has.
   void wait(int thread) const noexcept {
-    const std::uint64_t target = slots_[static_cast<std::size_t>(thread)].arrivals.load(std::memory_order_relaxed);
-    for (std::size_t u = 0; u < slots_.size(); ++u) {
-      if (u == static_cast<std::size_t>(thread)) continue;
-      // Spin briefly (a wait is a few microseconds), then give the core away: with more
-      // threads than cores the thread waited for may need it.
-      for (int spins = 0; slots_[u].arrivals.load(std::memory_order_acquire) < target;) {
-        if (spins < spin_limit) {
-          pause();
-          ++spins;
-        } else {
-          std::this_thread::yield();
-        }
-      }
-    }
+    const std::uint64_t target = arrivals_of(thread);
+    for (std::size_t u = 0; u < slots_.size(); ++u)
+      if (u != static_cast<std::size_t>(thread)) until_arrived(u, target);
+  }
+
+  /// Until thread `other` has arrived `ahead` times more than the caller has: threads that
+  /// take turns (each arriving after its turn) wait so for the one before them with `ahead`
+  /// 1, and for the last one's turn of the same round with 0.
+  void wait_for(int thread, int other, std::uint64_t ahead) const noexcept {
+    until_arrived(static_cast<std::size_t>(other), arrivals_of(thread) + ahead);
   }
 
   void barrier(int thread) noexcept {
@@ -61,6 +57,23 @@ class TeamSync {
 
  private:
   static constexpr int spin_limit = 1 << 12;  ///< some tens of microseconds of pause instructions
+
+  [[nodiscard]] std::uint64_t arrivals_of(int thread) const noexcept {
+    return slots_[static_cast<std::size_t>(thread)].arrivals.load(std::memory_order_relaxed);
+  }
+
+  void until_arrived(std::size_t u, std::uint64_t target) const noexcept {
+    // Spin briefly (a wait is a few microseconds), then give the core away: with more
+    // threads than cores the thread waited for may need it.
+    for (int spins = 0; slots_[u].arrivals.load(std::memory_order_acquire) < target;) {
+      if (spins < spin_limit) {
+        pause();
+        ++spins;
+      } else {
+        std::this_thread::yield();
+      }
+    }
+  }
 
   static void pause() noexcept {
 #if defined(__x86_64__) || defined(_M_X64) || defined(__i386__)

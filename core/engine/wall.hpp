@@ -17,8 +17,10 @@ struct Wall {
   double displacement_x = 0.0, displacement_y = 0.0;  ///< total translation since creation, m
 
   // Received in the last step (sum of all its contacts), N and N m; the torque is about the
-  // wall's current centroid (mean of its points).
-  double fx = 0.0, fy = 0.0, torque = 0.0;
+  // wall's current centroid (mean of its points). On cache lines of their own: while one
+  // thread adds its contacts to these sums, another may still read the points and velocity.
+  alignas(64) double fx = 0.0;
+  double fy = 0.0, torque = 0.0;
   std::vector<double> segment_fx, segment_fy;  ///< the same force split by the segment that owns each contact
   /// Summed over the same contacts: the elastic part of their normal forces (N) and their
   /// normal stiffnesses (N/m), what a servo that holds a wall's load needs.

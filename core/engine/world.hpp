@@ -350,8 +350,10 @@ class World {
                     capacity_bytes(wall_candidate_particles_) + capacity_bytes(wall_candidate_offsets_) +
                     capacity_bytes(wall_candidates_) + capacity_bytes(wall_contacts_) +
                     capacity_bytes(previous_wall_contacts_) + capacity_bytes(claimed_);
-    for (const auto& s : wall_scratch_)
-      b += capacity_bytes(s.contacts) + capacity_bytes(s.forces) + capacity_bytes(s.found);
+    for (const auto& s : wall_scratch_) {
+      b += capacity_bytes(s.found);
+      for (const WallStep& w : s.steps) b += capacity_bytes(w.contacts) + capacity_bytes(w.forces) + capacity_bytes(w.claimed);
+    }
     return b;
   }
 
@@ -1129,21 +1131,44 @@ class World {
     std::int32_t wall, feature;
     SegmentContact g;
   };
-  /// What one thread collects of the wall contacts, on cache lines of its own: the threads
-  /// push onto their scratches at once, and the vectors' ends and capacities of two threads
-  /// on one line would travel between their cores at every push.
-  struct alignas(64) WallScratch {
+  /// One step's wall contacts of the particles of one thread's share.
+  struct WallStep {
+    IndexRange share{0, 0};
     std::vector<WallContact> contacts;
     std::vector<ParticleWallForce> forces;  ///< one per contact
+    std::vector<char> claimed;              ///< per contact: its springs taken by the next step
+  };
+  /// What one thread collects of the wall contacts, on cache lines of its own: the threads
+  /// push onto their scratches at once, and the vectors' ends and capacities of two threads
+  /// on one line would travel between their cores at every push. Two steps' worth: inside
+  /// run()'s region the threads take the springs from the step before (steps[(s + 1) % 2])
+  /// while they write step s's contacts (steps[s % 2]), each in its own caches, and no thread
+  /// joins the others' contacts until the region ends (WallPhase).
+  struct alignas(64) WallScratch {
+    std::array<WallStep, 2> steps;
     std::vector<FoundContact> found;
   };
-  /// Reads the wall forces of consecutive scratches, which hold them in particle order one
-  /// after the other, from the first force on a particle at or after `from` onwards.
+  /// How pair_phase takes a step's wall contacts: which of the scratches' steps it writes
+  /// them to; where it takes their springs from (the team's other step, in run()'s region
+  /// after its first step, or previous_wall_contacts_, which begin_wall_contacts readied); and
+  /// whether each thread adds its contacts to the walls' sums itself (run()'s region, each
+  /// in its turn: take_wall_turn) or thread 0 joins them all afterwards (join_wall_contacts).
+  /// In the region no thread reads another's scratch unless the cut moved: the lines of a
+  /// scratch stay in its thread's caches, only those of the walls' sums travel.
+  struct WallPhase {
+    int slot = 0;
+    bool springs_from_team = false;
+    bool sums_in_turns = false;
+    [[nodiscard]] int previous_slot() const noexcept { return 1 - slot; }
+  };
+  /// Reads the wall forces that step `slot` of consecutive scratches holds in particle order
+  /// one after the other, from the first force on a particle at or after `from` onwards.
   class WallForceCursor {
    public:
-    WallForceCursor(std::span<const WallScratch> scratches, std::size_t from) : scratches_(scratches) {
+    WallForceCursor(std::span<const WallScratch> scratches, int slot, std::size_t from)
+        : scratches_(scratches), slot_(static_cast<std::size_t>(slot)) {
       for (; scratch_ < scratches_.size(); ++scratch_) {
-        const auto& f = scratches_[scratch_].forces;
+        const auto& f = forces(scratch_);
         q_ = static_cast<std::size_t>(
             std::lower_bound(f.begin(), f.end(), from,
                              [](const ParticleWallForce& w, std::size_t a) { return static_cast<std::size_t>(w.particle) < a; }) -
@@ -1154,24 +1179,26 @@ class World {
     /// The next force on particle `a` (null when there is none left): call with ascending `a`
     /// (particles may be skipped; their forces are passed over).
     const ParticleWallForce* next_of(std::size_t a) noexcept {
-      while (scratch_ < scratches_.size() && static_cast<std::size_t>(scratches_[scratch_].forces[q_].particle) < a)
-        advance();
-      if (scratch_ == scratches_.size() || static_cast<std::size_t>(scratches_[scratch_].forces[q_].particle) != a)
-        return nullptr;
-      const ParticleWallForce* found = &scratches_[scratch_].forces[q_];
+      while (scratch_ < scratches_.size() && static_cast<std::size_t>(forces(scratch_)[q_].particle) < a) advance();
+      if (scratch_ == scratches_.size() || static_cast<std::size_t>(forces(scratch_)[q_].particle) != a) return nullptr;
+      const ParticleWallForce* found = &forces(scratch_)[q_];
       advance();
       return found;
     }
 
    private:
+    [[nodiscard]] const std::vector<ParticleWallForce>& forces(std::size_t scratch) const noexcept {
+      return scratches_[scratch].steps[slot_].forces;
+    }
     void advance() noexcept {
-      if (++q_ < scratches_[scratch_].forces.size()) return;
+      if (++q_ < forces(scratch_).size()) return;
       q_ = 0;
-      while (++scratch_ < scratches_.size() && scratches_[scratch_].forces.empty()) {
+      while (++scratch_ < scratches_.size() && forces(scratch_).empty()) {
       }
     }
 
     std::span<const WallScratch> scratches_;
+    std::size_t slot_;
     std::size_t scratch_ = 0, q_ = 0;
   };
 
@@ -1281,6 +1308,7 @@ class World {
         // The cuts change below only where no other thread reads them.
         pair_balance_.ready_for(nt);
         team_sync_.reset(nt);
+        wall_turns_.reset(nt);
       }
 #pragma omp barrier
       IndexRange mine = pair_balance_.share(f.particles);
@@ -1304,7 +1332,11 @@ class World {
           start = omp_get_wtime();
           before_walls_move();
           wall_drift = move_walls();
-          begin_wall_contacts();
+          // After the region's first step the contacts of the step before stay in the scratches.
+          if (s == 0)
+            begin_wall_contacts();
+          else
+            begin_wall_sums();
           busy += omp_get_wtime() - start;
         }
         team_sync_.barrier(thread);
@@ -1322,7 +1354,8 @@ class World {
         start = omp_get_wtime();
         // Thread 0 last moved the cuts before its arrival at the barrier just passed.
         mine = pair_balance_.share(f.particles);
-        const std::size_t pairs_end = pair_phase(f, thread, mine, true);
+        const WallPhase phase{static_cast<int>(s % 2), s > 0, true};
+        const std::size_t pairs_end = pair_phase(f, thread, mine, phase, true);
         // Counted before arriving, so that thread 0 reads it after its wait below.
         pair_balance_.add_busy(busy + (omp_get_wtime() - start));
         team_sync_.arrive(thread);
@@ -1332,7 +1365,7 @@ class World {
           boundary_of = mine;
         }
         // The next step's growth, kick and drift too, unless this is the region's last.
-        const double waited = end_step_of(f, thread, mine, boundary, s + 1 < steps ? growth : 0.0, slot);
+        const double waited = end_step_of(f, thread, mine, phase.slot, boundary, s + 1 < steps ? growth : 0.0, slot);
         busy = omp_get_wtime() - start - waited;
         if (thread == 0) {
           // Every thread has read its cut for this step (before arriving); they read the
@@ -1346,7 +1379,23 @@ class World {
     }
     team_ = team;
     growth_since_rebuild_ = grown_since_rebuild;
+    if (f.walls && end.steps_done > 0) join_region_wall_contacts(static_cast<int>((end.steps_done - 1) % 2), end.stale);
     return end;
+  }
+
+  /// After run()'s region, whose threads kept their wall contacts in their scratches (step
+  /// `slot` holds the last whole step's): those contacts joined in thread order, as
+  /// wall_contacts_, or, if the region left `stale` in a step whose walls begin_wall_sums
+  /// readied, as that step's previous contacts (begin_wall_contacts' part).
+  void join_region_wall_contacts(int slot, bool stale) {
+    std::vector<WallContact>& joined = stale ? previous_wall_contacts_ : wall_contacts_;
+    wall_contacts_.clear();
+    joined.clear();
+    for (int t = 0; t < team_; ++t) {
+      const auto& c = wall_scratch_[static_cast<std::size_t>(t)].steps[static_cast<std::size_t>(slot)].contacts;
+      joined.insert(joined.end(), c.begin(), c.end());
+    }
+    if (stale) claimed_.assign(previous_wall_contacts_.size(), 0);
   }
 
   /// The start of a step in run()'s region for particles `share`: radii scaled by `growth`
@@ -1425,13 +1474,15 @@ class World {
   /// others only. Then, once every thread has arrived, the boundary particles, their sums
   /// gathered, and the kicks and drift of the deferred runs. Each particle's sum is taken as
   /// sum_forces takes it, bit for bit. Returns the seconds it waited.
-  double end_step_of(const ForcePass& f, int thread, IndexRange mine, const ThreadBoundary& boundary, double next_growth,
-                     DriftSlot& slot) {
+  /// The wall forces come from step `wall_slot` of the calling thread's scratch.
+  double end_step_of(const ForcePass& f, int thread, IndexRange mine, int wall_slot, const ThreadBoundary& boundary,
+                     double next_growth, DriftSlot& slot) {
     const auto scratch = std::span<const WallScratch>(wall_scratch_).subspan(static_cast<std::size_t>(thread), f.walls ? 1 : 0);
+    const WallStep* walls = scratch.empty() ? nullptr : &scratch.front().steps[static_cast<std::size_t>(wall_slot)];
     DriftSlot next;
     with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE {
       // The boundary particles' forces too: theirs are taken again below.
-      finish_scattered_forces(mine, scratch.empty() ? std::span<const ParticleWallForce>() : scratch.front().forces);
+      finish_scattered_forces(mine, walls ? std::span<const ParticleWallForce>(walls->forces) : std::span<const ParticleWallForce>());
       f.masses.visit([&](const auto& m) INTERPHASE_ALWAYS_INLINE {
         std::size_t a = mine.begin;
         for (const IndexRange run : boundary.deferred) {
@@ -1444,10 +1495,9 @@ class World {
     const double wait_start = omp_get_wtime();
     team_sync_.wait(thread);
     const double waited = omp_get_wtime() - wait_start;
-    if (thread == 0) join_wall_contacts(f.walls ? omp_get_num_threads() : 0);
     with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE {
-      WallForceCursor walls(scratch, mine.begin);
-      for (const std::int32_t a : boundary.particles) sum_forces_of(static_cast<std::size_t>(a), f.masses, walls);
+      WallForceCursor wall_forces(scratch, wall_slot, mine.begin);
+      for (const std::int32_t a : boundary.particles) sum_forces_of(static_cast<std::size_t>(a), f.masses, wall_forces);
       f.masses.visit([&](const auto& m) INTERPHASE_ALWAYS_INLINE {
         for (const IndexRange run : boundary.deferred) kick_and_begin_next(run, m, next_growth, next);
       });
@@ -1501,27 +1551,54 @@ class World {
 
   /// The calling thread's pair forces and wall contacts, inside a parallel region. A thread's
   /// pairs are those of the particles in its pair share (to whole blocks); its wall contacts
-  /// those of the same particles, kept in its scratch.
+  /// those of the same particles, kept in its scratch (step `phase.slot`): those first, so that
+  /// thread 0 may take its turn at the walls' sums at once (take_wall_turn).
   /// Returns the end of the pairs it computed (they begin at pair_blocks_begin(pair_share.begin)).
   /// With `scatter`, each block's results are also added to the forces of the share's
   /// particles (add_pair_forces), which kick_and_drift<true> restarted.
-  INTERPHASE_ALWAYS_INLINE std::size_t pair_phase(const ForcePass& f, int thread, IndexRange pair_share, bool scatter = false) {
+  INTERPHASE_ALWAYS_INLINE std::size_t pair_phase(const ForcePass& f, int thread, IndexRange pair_share, WallPhase phase = {},
+                                                  bool scatter = false) {
+    const WallStep* walls = f.walls ? &wall_contacts_of(thread, pair_share, phase) : nullptr;
+    if (walls && phase.sums_in_turns && thread == 0) take_wall_turn(thread, *walls);
     const std::size_t pairs_end = pair_blocks_begin(f, pair_share.end);
     for (std::size_t k = pair_blocks_begin(f, pair_share.begin); k < pairs_end; k += pair_block) {
       const std::size_t block_end = std::min(pairs_end, k + pair_block);
       compute_pair_forces(model_, table_, f.kernel_particles, f.kernel_pairs, f.out, k, block_end, dt_);
       if (scatter) add_pair_forces(f, pair_share, k, block_end);
     }
-    if (!f.walls) return pairs_end;
+    if (walls && phase.sums_in_turns && thread > 0) take_wall_turn(thread, *walls);
+    return pairs_end;
+  }
+
+  /// The calling thread's turn at the walls' sums (WallPhase::sums_in_turns): after the thread
+  /// before's, its contacts `walls` added, so in thread order and so in particle order, bit for
+  /// bit as join_wall_contacts adds them. Thread 0 takes its turn before its pairs, the others
+  /// after theirs, by when the thread before has mostly taken its own; every thread before
+  /// arriving at team_sync_, so the sums are whole once every thread has arrived.
+  void take_wall_turn(int thread, const WallStep& walls) {
+    if (thread > 0) wall_turns_.wait_for(thread, thread - 1, 1);
+    add_to_walls(walls);
+    wall_turns_.arrive(thread);
+  }
+
+  /// The wall contacts of the particles of `share`, with their springs and forces, written to
+  /// the calling thread's scratch (step `phase.slot`, returned).
+  WallStep& wall_contacts_of(int thread, IndexRange share, WallPhase phase) {
     // In thread order, so in particle order when read one scratch after the other.
     WallScratch& local = wall_scratch_[static_cast<std::size_t>(thread)];
-    local.contacts.clear();
-    local.forces.clear();
+    WallStep& out = local.steps[static_cast<std::size_t>(phase.slot)];
+    out.share = share;
+    out.contacts.clear();
+    out.forces.clear();
+    out.claimed.clear();
     const auto first = std::lower_bound(wall_candidate_particles_.begin(), wall_candidate_particles_.end(),
-                                        static_cast<std::int32_t>(pair_share.begin));
-    const auto last = std::lower_bound(first, wall_candidate_particles_.end(), static_cast<std::int32_t>(pair_share.end));
-    for (auto q = first; q != last; ++q) wall_contacts_of(static_cast<std::size_t>(q - wall_candidate_particles_.begin()), local);
-    return pairs_end;
+                                        static_cast<std::int32_t>(share.begin));
+    const auto last = std::lower_bound(first, wall_candidate_particles_.end(), static_cast<std::int32_t>(share.end));
+    for (auto q = first; q != last; ++q) {
+      const auto k = static_cast<std::size_t>(*q);
+      wall_contacts_of(static_cast<std::size_t>(q - wall_candidate_particles_.begin()), out, local.found, springs_of(k, thread, phase));
+    }
+    return out;
   }
 
   /// Adds the results of pairs [begin, end), in pair order, to the forces and torques of the
@@ -1579,7 +1656,7 @@ class World {
   /// scratches, which hold them in particle order one after the other.
   INTERPHASE_ALWAYS_INLINE void sum_forces(IndexRange share, const ParticleMasses& masses, int scratches) {
     const auto [begin, end] = share;
-    WallForceCursor wall_forces(std::span<const WallScratch>(wall_scratch_).first(static_cast<std::size_t>(scratches)), begin);
+    WallForceCursor wall_forces(std::span<const WallScratch>(wall_scratch_).first(static_cast<std::size_t>(scratches)), 0, begin);
     for (std::size_t a = begin; a < end; ++a) sum_forces_of(a, masses, wall_forces);
   }
 
@@ -1642,23 +1719,29 @@ class World {
   /// carried from the previous step (or from the neighbouring feature the particle slid off).
   /// The particles near walls are shared among the threads (wall_contacts_of); the particles'
   /// sums read the forces from the threads' scratches in particle order, and the contacts are
-  /// joined and the walls' sums taken in that order (join_wall_contacts), so the result does
-  /// not depend on the number of threads.
+  /// joined and the walls' sums taken in that order (join_wall_contacts, or in run()'s region
+  /// take_wall_turn and join_region_wall_contacts), so the result does not depend on the
+  /// number of threads.
   /// This part, before the force phases, clears the walls' sums and readies the previous
   /// contacts. It reads and writes nothing but the walls and their contacts, so one thread may
   /// run it while the others kick and drift, or finish the previous step's sums (which read
   /// only the threads' wall scratches).
   void begin_wall_contacts() {
-    for (auto& w : walls_) {
-      w.fx = w.fy = w.torque = w.elastic_normal_force = w.normal_stiffness = 0.0;
-      std::fill(w.segment_fx.begin(), w.segment_fx.end(), 0.0);
-      std::fill(w.segment_fy.begin(), w.segment_fy.end(), 0.0);
-    }
+    begin_wall_sums();
     previous_wall_contacts_.swap(wall_contacts_);
     wall_contacts_.clear();
     if (walls_.empty()) return;
     order_previous_wall_contacts();
     claimed_.assign(previous_wall_contacts_.size(), 0);
+  }
+
+  /// begin_wall_contacts' part that readies the walls: their sums cleared, their centroids.
+  void begin_wall_sums() {
+    for (auto& w : walls_) {
+      w.fx = w.fy = w.torque = w.elastic_normal_force = w.normal_stiffness = 0.0;
+      std::fill(w.segment_fx.begin(), w.segment_fx.end(), 0.0);
+      std::fill(w.segment_fy.begin(), w.segment_fy.end(), 0.0);
+    }
     centroids_.resize(walls_.size());
     for (std::size_t w = 0; w < walls_.size(); ++w) centroids_[w] = {walls_[w].centroid_x(), walls_[w].centroid_y()};
   }
@@ -1671,31 +1754,62 @@ class World {
       std::stable_sort(previous_wall_contacts_.begin(), previous_wall_contacts_.end(), by_index);
   }
 
-  /// Joins the first `threads` scratches in thread order (= particle order) and sums onto the
-  /// walls in that order.
+  /// Joins step 0 of the first `threads` scratches in thread order (= particle order) and sums
+  /// onto the walls in that order.
   void join_wall_contacts(int threads) {
     for (int t = 0; t < threads; ++t) {
-      const WallScratch& local = wall_scratch_[static_cast<std::size_t>(t)];
+      const WallStep& local = wall_scratch_[static_cast<std::size_t>(t)].steps[0];
       wall_contacts_.insert(wall_contacts_.end(), local.contacts.begin(), local.contacts.end());
-      for (std::size_t q = 0; q < local.forces.size(); ++q) {
-        const ParticleWallForce& f = local.forces[q];
-        const WallContact& c = local.contacts[q];
-        Wall& w = walls_[static_cast<std::size_t>(c.wall)];
-        const std::size_t seg = owner_segment(w, c.feature);
-        w.fx += f.fx;
-        w.fy += f.fy;
-        w.segment_fx[seg] += f.fx;
-        w.segment_fy[seg] += f.fy;
-        w.torque += f.wall_torque;
-        w.elastic_normal_force += f.elastic_normal_force;
-        w.normal_stiffness += f.normal_stiffness;
-      }
+      add_to_walls(local);
     }
   }
 
-  /// The wall contacts of the q-th particle near a wall, with their springs and forces,
-  /// appended to `local`.
-  void wall_contacts_of(std::size_t q, WallScratch& local) {
+  /// One thread's contacts of a step added to the walls' sums, in particle order.
+  void add_to_walls(const WallStep& local) {
+    for (std::size_t q = 0; q < local.forces.size(); ++q) {
+      const ParticleWallForce& f = local.forces[q];
+      const WallContact& c = local.contacts[q];
+      Wall& w = walls_[static_cast<std::size_t>(c.wall)];
+      const std::size_t seg = owner_segment(w, c.feature);
+      w.fx += f.fx;
+      w.fy += f.fy;
+      w.segment_fx[seg] += f.fx;
+      w.segment_fy[seg] += f.fy;
+      w.torque += f.wall_torque;
+      w.elastic_normal_force += f.elastic_normal_force;
+      w.normal_stiffness += f.normal_stiffness;
+    }
+  }
+
+  /// The previous contacts of a step, where a particle's wall springs are taken from (and
+  /// marked taken, one flag per contact).
+  struct SpringSource {
+    std::span<const WallContact> contacts;
+    char* claimed;
+  };
+  /// Where particle `k`'s springs are (see WallPhase): with them from the team, in the scratch
+  /// of the thread whose share held it in the step before, the calling thread's own unless the
+  /// cut moved. Those are the contacts begin_wall_contacts would have joined, in the same
+  /// order, so the springs are the same, bit for bit; and each contact is its particle's, so
+  /// only the thread that now holds the particle marks it.
+  SpringSource springs_of(std::size_t k, int thread, WallPhase phase) noexcept {
+    if (!phase.springs_from_team) return {previous_wall_contacts_, claimed_.data()};
+    const auto slot = static_cast<std::size_t>(phase.previous_slot());
+    const auto held = [&](std::size_t t) {
+      const IndexRange share = wall_scratch_[t].steps[slot].share;
+      return k >= share.begin && k < share.end;
+    };
+    auto t = static_cast<std::size_t>(thread);
+    if (!held(t))  // the shares of the step before cover every particle
+      for (t = 0; t + 1 < wall_scratch_.size() && !held(t); ++t) {
+      }
+    WallStep& from = wall_scratch_[t].steps[slot];
+    return {from.contacts, from.claimed.data()};
+  }
+
+  /// The wall contacts of the q-th particle near a wall, with their springs (from `previous`)
+  /// and forces, appended to `local` (`found` a scratch of the calling thread's).
+  void wall_contacts_of(std::size_t q, WallStep& local, std::vector<FoundContact>& found, SpringSource previous) {
     const auto k = static_cast<std::size_t>(wall_candidate_particles_[q]);
     const double* x = store_.template data<field::X>();
     const double* y = store_.template data<field::Y>();
@@ -1705,7 +1819,6 @@ class World {
     const ParticleMasses masses = particle_masses();
     const auto* mat = store_.template data<field::Material>();
     const auto* tag = store_.template data<field::Tag>();
-    auto& found = local.found;
     found.clear();
     for (std::int32_t c = wall_candidate_offsets_[q]; c < wall_candidate_offsets_[q + 1]; ++c) {
       const auto [wi, s] = wall_candidates_[static_cast<std::size_t>(c)];
@@ -1717,24 +1830,26 @@ class World {
     }
     if (found.empty()) return;
     // Springs: the same feature first, then a neighbouring feature of the same wall.
-    const auto range = std::equal_range(previous_wall_contacts_.begin(), previous_wall_contacts_.end(), tag[k],
-                                        TagOrder{index_of_tag_.data()});
-    const std::size_t first = static_cast<std::size_t>(range.first - previous_wall_contacts_.begin());
-    const std::size_t last = static_cast<std::size_t>(range.second - previous_wall_contacts_.begin());
+    const auto range = std::equal_range(previous.contacts.begin(), previous.contacts.end(), tag[k], TagOrder{index_of_tag_.data()});
+    const auto first = static_cast<std::size_t>(range.first - previous.contacts.begin());
+    const auto last = static_cast<std::size_t>(range.second - previous.contacts.begin());
     const std::size_t base = local.contacts.size();
-    for (const auto& fnd : found) local.contacts.push_back({tag[k], fnd.wall, fnd.feature, 0.0, 0.0});
+    for (const auto& fnd : found) {
+      local.contacts.push_back({tag[k], fnd.wall, fnd.feature, 0.0, 0.0});
+      local.claimed.push_back(0);
+    }
     for (int pass = 0; pass < 2; ++pass) {
       for (std::size_t f = 0; f < found.size(); ++f) {
         WallContact& c = local.contacts[base + f];
         if (pass == 1 && (c.spring_t != 0.0 || c.spring_r != 0.0)) continue;
         for (std::size_t o = first; o < last; ++o) {
-          const WallContact& old = previous_wall_contacts_[o];
-          if (claimed_[o] || old.wall != c.wall) continue;
+          const WallContact& old = previous.contacts[o];
+          if (previous.claimed[o] || old.wall != c.wall) continue;
           const bool match = pass == 0 ? old.feature == c.feature : std::abs(old.feature - c.feature) == 1;
           if (!match) continue;
           c.spring_t = old.spring_t;
           c.spring_r = old.spring_r;
-          claimed_[o] = 1;
+          previous.claimed[o] = 1;
           break;
         }
       }
@@ -1795,6 +1910,7 @@ class World {
   std::vector<WallContact> wall_contacts_, previous_wall_contacts_;
   std::vector<char> claimed_;                    ///< previous contacts whose springs were taken
   std::vector<WallScratch> wall_scratch_;        ///< one per thread
+  TeamSync wall_turns_;                          ///< run()'s region: the threads' turns at the walls' sums
   std::vector<std::array<double, 2>> centroids_;
   std::array<double, 2> gravity_{0.0, 0.0};
   double dt_ = 1e-6;

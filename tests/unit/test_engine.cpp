@@ -294,18 +294,26 @@ TEST_CASE("One and two threads give bit-identical trajectories, wherever the sha
   // `servo`: the left wall moves each step by what it received in the last (World::run's
   // before_walls_move, against the same call before each step()). `growth`: the radii grow by
   // this factor before each step (World::run_growing, against scale_radii before step()).
+  // `uneven`: thread 0 idles 0.3 ms before each wall move in every other 64 steps, so the load
+  // balance moves the cut far and back inside run()'s regions, and particles touching the left
+  // wall change threads between two steps of one region (their springs then come from the
+  // other thread's scratch).
   std::int64_t automatic_rebuilds = 0;
   auto run = [&](int threads, bool stepwise, std::vector<double> pair_cuts = {}, std::vector<double> particle_cuts = {},
-                 bool servo = false, double growth = 1.0) {
+                 bool servo = false, double growth = 1.0, bool uneven = false) {
     omp_set_num_threads(threads);
     auto w = make_world<FullModel>(quartz(), 0.5, 0.2, 0.5, 0.5);
     // Above parallel_threshold particles and pairs, so that both threads really work.
     add_random_packing(w, 70, 60, 0.4995e-3, 0.5e-3, 0.05, 20.0, 9, 0.9995e-3);
     REQUIRE(w.size() >= parallel_threshold);
     w.add_wall(Wall::polyline("floor", {-0.01, 0.08}, {-0.6e-3, -0.6e-3}, 0, 0.01, 0.0));
-    // The first column of particles presses on this one at every height, so both threads
-    // have wall contacts to join.
+    // The first column of particles presses on this one at every height; the cells put them
+    // all in thread 0's share.
     w.add_wall(Wall::polyline("left", {-0.499e-3, -0.499e-3}, {-0.01, 0.08}, 0));
+    // The top row presses on this one, pushed down: its particles lie at every 120th index, so
+    // every thread has wall contacts to join.
+    const double top = 59 * 0.9995e-3 + 0.499e-3;
+    w.add_wall(Wall::polyline("top", {-0.01, 0.08}, {top, top}, 0, 0.0, -0.05));
     w.set_gravity(0.0, -9.81);
     w.set_reorder_every(1);
     w.set_time_step(0.2 * w.mode_steps_at_force(w.estimated_working_force()).critical());
@@ -314,7 +322,11 @@ TEST_CASE("One and two threads give bit-identical trajectories, wherever the sha
     if (!pair_cuts.empty()) w.fix_share_cuts(pair_cuts, particle_cuts);
     // Forced rebuilds with live springs: the parallel build and the spring restore run too.
     w.initialise();  // so that the first step's servo, too, reads the walls' first forces
+    std::int64_t moves = 0;
     const auto push_back_left_wall = [&] {
+      if (uneven && moves++ / 64 % 2 == 0)
+        for (const double until = omp_get_wtime() + 3e-4; omp_get_wtime() < until;) {
+        }
       Wall& left = w.walls()[1];
       left.vx = servo ? -1e-3 * left.elastic_normal_force / (left.normal_stiffness * w.time_step() + 1.0) : 0.0;
     };
@@ -334,6 +346,8 @@ TEST_CASE("One and two threads give bit-identical trajectories, wherever the sha
       w.refresh_neighbours();
     }
     if (servo) REQUIRE(w.walls()[1].displacement_x < 0.0);
+    // Most of the top row still touches the top wall.
+    REQUIRE(std::count_if(w.wall_contacts().begin(), w.wall_contacts().end(), [](const WallContact& c) { return c.wall == 2; }) >= 60);
     REQUIRE(w.neighbours().size() >= parallel_threshold);
     automatic_rebuilds = w.statistics().neighbour_rebuilds - rounds;
     return trajectory_state(w);
@@ -350,6 +364,7 @@ TEST_CASE("One and two threads give bit-identical trajectories, wherever the sha
   const auto three_stepwise = run(3, true, {0.0, 0.1, 0.5, 1.0}, {0.0, 0.6, 0.65, 1.0});
   const auto servo_one = run(1, true, {}, {}, true);
   const auto servo_two = run(2, false, {}, {}, true);
+  const auto servo_uneven = run(2, false, {}, {}, true, 1.0, true);
   // Radii growing by 1e-9 m a step: a quarter of half the skin in 100 steps.
   constexpr double growth = 1.0 + 2e-6;
   const auto grow_one = run(1, true, {}, {}, true, growth);
@@ -359,6 +374,7 @@ TEST_CASE("One and two threads give bit-identical trajectories, wherever the sha
   omp_set_num_threads(saved);
   CHECK(servo_one != one);
   CHECK(servo_one == servo_two);
+  CHECK(servo_one == servo_uneven);
   CHECK(grow_one != servo_one);
   CHECK(growing_rebuilds > 0);
   CHECK(grow_one == grow_two);
