@@ -44,8 +44,7 @@ class TeamSync {
   }
 
   /// Until thread `other` has arrived `ahead` times more than the caller has: threads that
-  /// take turns (each arriving after its turn) wait so for the one before them with `ahead`
-  /// 1, and for the last one's turn of the same round with 0.
+  /// take turns, each arriving after its turn, wait so with `ahead` 1 for the one before them.
   void wait_for(int thread, int other, std::uint64_t ahead) const noexcept {
     until_arrived(static_cast<std::size_t>(other), arrivals_of(thread) + ahead);
   }

@@ -1355,9 +1355,12 @@ class World {
         // Thread 0 last moved the cuts before its arrival at the barrier just passed.
         mine = pair_balance_.share(f.particles);
         const WallPhase phase{static_cast<int>(s % 2), s > 0, true};
-        const std::size_t pairs_end = pair_phase(f, thread, mine, phase, true);
-        // Counted before arriving, so that thread 0 reads it after its wait below.
-        pair_balance_.add_busy(busy + (omp_get_wtime() - start));
+        double turn_waited = 0.0;
+        const std::size_t pairs_end = pair_phase(f, thread, mine, phase, true, &turn_waited);
+        // Counted before arriving, so that thread 0 reads it after its wait below; without
+        // the waits, as the load balance would shrink the share of a thread that waits longer,
+        // and so make it wait longer still.
+        pair_balance_.add_busy(busy + (omp_get_wtime() - start) - turn_waited);
         team_sync_.arrive(thread);
         start = omp_get_wtime();
         if (mine.begin != boundary_of.begin || mine.end != boundary_of.end) {
@@ -1553,11 +1556,12 @@ class World {
   /// pairs are those of the particles in its pair share (to whole blocks); its wall contacts
   /// those of the same particles, kept in its scratch (step `phase.slot`): those first, so that
   /// thread 0 may take its turn at the walls' sums at once (take_wall_turn).
-  /// Returns the end of the pairs it computed (they begin at pair_blocks_begin(pair_share.begin)).
+  /// Returns the end of the pairs it computed (they begin at pair_blocks_begin(pair_share.begin));
+  /// adds the seconds it waited for its turn at the walls' sums to `turn_waited`.
   /// With `scatter`, each block's results are also added to the forces of the share's
   /// particles (add_pair_forces), which kick_and_drift<true> restarted.
   INTERPHASE_ALWAYS_INLINE std::size_t pair_phase(const ForcePass& f, int thread, IndexRange pair_share, WallPhase phase = {},
-                                                  bool scatter = false) {
+                                                  bool scatter = false, double* turn_waited = nullptr) {
     const WallStep* walls = f.walls ? &wall_contacts_of(thread, pair_share, phase) : nullptr;
     if (walls && phase.sums_in_turns && thread == 0) take_wall_turn(thread, *walls);
     const std::size_t pairs_end = pair_blocks_begin(f, pair_share.end);
@@ -1566,7 +1570,10 @@ class World {
       compute_pair_forces(model_, table_, f.kernel_particles, f.kernel_pairs, f.out, k, block_end, dt_);
       if (scatter) add_pair_forces(f, pair_share, k, block_end);
     }
-    if (walls && phase.sums_in_turns && thread > 0) take_wall_turn(thread, *walls);
+    if (walls && phase.sums_in_turns && thread > 0) {
+      const double waited = take_wall_turn(thread, *walls);
+      if (turn_waited) *turn_waited += waited;
+    }
     return pairs_end;
   }
 
@@ -1574,11 +1581,18 @@ class World {
   /// before's, its contacts `walls` added, so in thread order and so in particle order, bit for
   /// bit as join_wall_contacts adds them. Thread 0 takes its turn before its pairs, the others
   /// after theirs, by when the thread before has mostly taken its own; every thread before
-  /// arriving at team_sync_, so the sums are whole once every thread has arrived.
-  void take_wall_turn(int thread, const WallStep& walls) {
-    if (thread > 0) wall_turns_.wait_for(thread, thread - 1, 1);
+  /// arriving at team_sync_, so the sums are whole once every thread has arrived. Returns the
+  /// seconds it waited for its turn.
+  double take_wall_turn(int thread, const WallStep& walls) {
+    double waited = 0.0;
+    if (thread > 0) {
+      const double start = omp_get_wtime();
+      wall_turns_.wait_for(thread, thread - 1, 1);
+      waited = omp_get_wtime() - start;
+    }
     add_to_walls(walls);
     wall_turns_.arrive(thread);
+    return waited;
   }
 
   /// The wall contacts of the particles of `share`, with their springs and forces, written to

@@ -295,7 +295,7 @@ TEST_CASE("One and two threads give bit-identical trajectories, wherever the sha
   // before_walls_move, against the same call before each step()). `growth`: the radii grow by
   // this factor before each step (World::run_growing, against scale_radii before step()).
   // `uneven`: thread 0 idles 0.3 ms before each wall move in every other 64 steps, so the load
-  // balance moves the cut far and back inside run()'s regions, and particles touching the left
+  // balance moves the cut far and back inside run()'s regions, and particles touching the top
   // wall change threads between two steps of one region (their springs then come from the
   // other thread's scratch).
   std::int64_t automatic_rebuilds = 0;
