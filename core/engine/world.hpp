@@ -1394,10 +1394,7 @@ class World {
     std::vector<WallContact>& joined = stale ? previous_wall_contacts_ : wall_contacts_;
     wall_contacts_.clear();
     joined.clear();
-    for (int t = 0; t < team_; ++t) {
-      const auto& c = wall_scratch_[static_cast<std::size_t>(t)].steps[static_cast<std::size_t>(slot)].contacts;
-      joined.insert(joined.end(), c.begin(), c.end());
-    }
+    append_wall_contacts(joined, team_, slot);
     if (stale) claimed_.assign(previous_wall_contacts_.size(), 0);
   }
 
@@ -1771,10 +1768,16 @@ class World {
   /// Joins step 0 of the first `threads` scratches in thread order (= particle order) and sums
   /// onto the walls in that order.
   void join_wall_contacts(int threads) {
+    append_wall_contacts(wall_contacts_, threads, 0);
+    for (int t = 0; t < threads; ++t) add_to_walls(wall_scratch_[static_cast<std::size_t>(t)].steps[0]);
+  }
+
+  /// Step `slot`'s contacts of the first `threads` scratches appended to `into`, in thread
+  /// order (= particle order).
+  void append_wall_contacts(std::vector<WallContact>& into, int threads, int slot) const {
     for (int t = 0; t < threads; ++t) {
-      const WallStep& local = wall_scratch_[static_cast<std::size_t>(t)].steps[0];
-      wall_contacts_.insert(wall_contacts_.end(), local.contacts.begin(), local.contacts.end());
-      add_to_walls(local);
+      const auto& c = wall_scratch_[static_cast<std::size_t>(t)].steps[static_cast<std::size_t>(slot)].contacts;
+      into.insert(into.end(), c.begin(), c.end());
     }
   }
 
