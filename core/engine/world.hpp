@@ -1409,12 +1409,17 @@ class World {
 
   /// The second half kick of particles `share`, and, if `next_growth` (the next step's
   /// radius factor) is not 0, the start of the next step (begin_step_of): 512 particles at a
-  /// time, so that the second pass finds them in the first-level cache.
+  /// time, so that the second pass finds them in the first-level cache, in pieces that end at
+  /// multiples of 512, so that all but the first begin on a cache line. Pieces counted from a
+  /// share's start split every vector store across two lines where the share began off a line
+  /// (after a boundary run, see ThreadBoundary): the second thread's kicks took 1.8 ns a
+  /// particle against the first's 1.05 (two threads, the compare-lammps scene, AVX-512).
   template <class Masses>
   INTERPHASE_ALWAYS_INLINE void kick_and_begin_next(IndexRange share, const Masses& masses, double next_growth, DriftSlot& slot) {
     constexpr std::size_t piece = 512;
-    for (std::size_t b = share.begin; b < share.end; b += piece) {
-      const IndexRange part{b, std::min(share.end, b + piece)};
+    for (std::size_t b = share.begin; b < share.end;) {
+      const IndexRange part{b, std::min(share.end, (b / piece + 1) * piece)};
+      b = part.end;
       kick(part, masses, 0.5 * dt_);
       if (next_growth != 0.0) begin_step_of(part, masses, next_growth, slot);
     }
@@ -1431,7 +1436,10 @@ class World {
   /// runs of its particles whose kick and drift wait with them: each boundary particle and any
   /// gap of fewer than `merge_gap` particles between two, so that a step's kicks before and
   /// after the wait are a few long vector loops (one costs tens of ns to start, a particle's
-  /// kick and drift 1-2) instead of one per gap. On cache lines of its own, as WallScratch.
+  /// kick and drift 1-2) instead of one per gap. The runs cover whole cache lines of the
+  /// particle arrays (of doubles): no line holds both a particle kicked before the wait and
+  /// a boundary particle, whose lines the other threads' pairs read. On cache lines of its
+  /// own, as WallScratch.
   struct alignas(64) ThreadBoundary {
     static constexpr std::size_t merge_gap = 64;
     std::vector<std::int32_t> particles;  ///< ascending
@@ -1454,12 +1462,14 @@ class World {
         boundary.push_back(static_cast<std::int32_t>(a));
     }
     out.deferred.clear();
+    constexpr std::size_t line = simd_alignment / sizeof(double);
     for (const std::int32_t b : boundary) {
       const auto a = static_cast<std::size_t>(b);
-      if (!out.deferred.empty() && a - out.deferred.back().end < ThreadBoundary::merge_gap)
-        out.deferred.back().end = a + 1;
+      const std::size_t begin = std::max(mine.begin, a / line * line), end = std::min(mine.end, (a / line + 1) * line);
+      if (!out.deferred.empty() && begin < out.deferred.back().end + ThreadBoundary::merge_gap)
+        out.deferred.back().end = end;
       else
-        out.deferred.push_back({a, a + 1});
+        out.deferred.push_back({begin, end});
     }
   }
 
