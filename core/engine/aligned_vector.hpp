@@ -1,6 +1,5 @@
 // A contiguous array whose storage is 64-byte aligned and padded to a whole number of
-// cache lines, so SIMD loops may read a full vector past the last element; large arrays
-// begin on a page of their own (AlignedVector::page_aligned_from).
+// cache lines, so SIMD loops may read a full vector past the last element.
 #pragma once
 
 #include <algorithm>
@@ -14,7 +13,6 @@
 namespace interphase {
 
 inline constexpr std::size_t simd_alignment = 64;
-inline constexpr std::size_t page_alignment = 4096;
 
 template <class T>
 class AlignedVector {
@@ -24,16 +22,6 @@ class AlignedVector {
   using value_type = T;
   /// Elements per 64-byte line: capacities are rounded up to a multiple of this.
   static constexpr std::size_t padding = simd_alignment / sizeof(T) > 0 ? simd_alignment / sizeof(T) : 1;
-  /// Storage of this many bytes or more (a double array of parallel_threshold particles)
-  /// begins on a page. The last thread of a team streams through the end of each particle and
-  /// pair array; the hardware prefetchers run on past it into what follows, often the first
-  /// lines of the next array, which the first thread writes, and each such write then waits
-  /// for its line to come back from the other core. The prefetchers stop at a page's end.
-  /// Two threads on the compare-lammps scene (9,327 particles; AMD Zen 5, cores 190 ns
-  /// apart): the first thread's first 512 kicks took 5 ns each before, 1.2 after; two threads
-  /// ran 1.80-1.85x one thread against 1.74-1.76x. The cost: up to a page of the process's
-  /// memory per such array, which World::bytes() does not count (the allocator's).
-  static constexpr std::size_t page_aligned_from = 8 * page_alignment;
 
   AlignedVector() = default;
   explicit AlignedVector(std::size_t n, T value = T{}) { resize(n, value); }
@@ -102,27 +90,17 @@ class AlignedVector {
 
  private:
   struct Free {
-    std::size_t alignment = simd_alignment;
-    void operator()(T* p) const noexcept { ::operator delete[](p, std::align_val_t{alignment}); }
+    void operator()(T* p) const noexcept { ::operator delete[](p, std::align_val_t{simd_alignment}); }
   };
-  using Storage = std::unique_ptr<T[], Free>;
 
   static std::size_t round_up(std::size_t n) { return (n + padding - 1) / padding * padding; }
-
-  /// Zeroed storage for `cap` elements.
-  static Storage allocate(std::size_t cap) {
-    const std::size_t bytes = cap * sizeof(T);
-    const std::size_t alignment = bytes >= page_aligned_from ? page_alignment : simd_alignment;
-    Storage fresh(static_cast<T*>(::operator new[](bytes, std::align_val_t{alignment})), Free{alignment});
-    std::memset(static_cast<void*>(fresh.get()), 0, bytes);
-    return fresh;
-  }
 
   void reserve_exact(std::size_t n) {
     if (n <= capacity_) return;
     const std::size_t cap = round_up(n);
-    data_ = allocate(cap);
+    data_.reset(static_cast<T*>(::operator new[](cap * sizeof(T), std::align_val_t{simd_alignment})));
     capacity_ = cap;
+    std::memset(static_cast<void*>(data_.get()), 0, cap * sizeof(T));
   }
 
   /// Moves the elements to fresh zeroed storage of round_up(n) >= size elements.
@@ -133,13 +111,15 @@ class AlignedVector {
       capacity_ = 0;
       return;
     }
-    Storage fresh = allocate(cap);
+    std::unique_ptr<T[], Free> fresh(
+        static_cast<T*>(::operator new[](cap * sizeof(T), std::align_val_t{simd_alignment})));
+    std::memset(static_cast<void*>(fresh.get()), 0, cap * sizeof(T));
     if (size_ > 0) std::memcpy(fresh.get(), data_.get(), size_ * sizeof(T));
     data_ = std::move(fresh);
     capacity_ = cap;
   }
 
-  Storage data_;
+  std::unique_ptr<T[], Free> data_;
   std::size_t size_ = 0;
   std::size_t capacity_ = 0;
 };

@@ -242,32 +242,6 @@ TEST_CASE("Thread shares cover the range once, in order, each starting on a cach
   omp_set_num_threads(saved);
 }
 
-TEST_CASE("Large arrays begin on a page, small ones on a cache line, through growth, copies and swaps", "[engine][memory]") {
-  const auto offset = [](const auto& v, std::size_t alignment) { return reinterpret_cast<std::uintptr_t>(v.data()) % alignment; };
-  constexpr std::size_t large = AlignedVector<double>::page_aligned_from / sizeof(double);
-  AlignedVector<double> small(large / 2, 1.0), grown(3, 2.0);
-  CHECK(offset(small, simd_alignment) == 0);
-  grown.resize(large);  // from a line's storage to a page's
-  CHECK(offset(grown, page_alignment) == 0);
-  CHECK(grown[2] == 2.0);
-  CHECK(grown[large - 1] == 0.0);
-  AlignedVector<double> copy(grown);
-  CHECK(offset(copy, page_alignment) == 0);
-  CHECK(copy[1] == 2.0);
-  // Swapped, each storage goes with the alignment it is freed with (ASan checks the pairs).
-  small.swap(copy);
-  CHECK(offset(small, page_alignment) == 0);
-  CHECK(copy.size() == large / 2);
-  std::vector<AlignedVector<std::int32_t>> many;
-  for (std::size_t n : {std::size_t{15}, large, 4 * large}) many.emplace_back(n, 7);
-  for (const auto& v : many) CHECK(offset(v, v.bytes() >= AlignedVector<std::int32_t>::page_aligned_from ? page_alignment : simd_alignment) == 0);
-  grown.resize(4);
-  grown.shrink_to_fit();  // back to a line's storage
-  CHECK(offset(grown, simd_alignment) == 0);
-  CHECK(grown.bytes() < AlignedVector<double>::page_aligned_from);
-  CHECK(grown[2] == 2.0);
-}
-
 TEST_CASE("The load balance moves the cuts until threads of different speeds finish together", "[engine][omp]") {
   // Thread 1 needs three times as long per particle as thread 0: equal times need 3/4 : 1/4.
   LoadBalance balance;
