@@ -1410,10 +1410,11 @@ class World {
   /// The second half kick of particles `share`, and, if `next_growth` (the next step's
   /// radius factor) is not 0, the start of the next step (begin_step_of): 512 particles at a
   /// time, so that the second pass finds them in the first-level cache, in pieces that end at
-  /// multiples of 512, so that all but the first begin on a cache line. Pieces counted from a
-  /// share's start split every vector store across two lines where the share began off a line
-  /// (after a boundary run, see ThreadBoundary): the second thread's kicks took 1.8 ns a
-  /// particle against the first's 1.05 (two threads, the compare-lammps scene, AVX-512).
+  /// multiples of 512, so that every piece but the range's first begins on a cache line.
+  /// Counted from the range's start, the pieces after a boundary run (which then ended
+  /// anywhere; ThreadBoundary's runs now cover whole lines) split every vector store across two
+  /// lines: the second thread's kicks took 1.8 ns a particle against the first's 1.05, and
+  /// 1.0-1.1 with both changes (two threads, the compare-lammps scene, AVX-512).
   template <class Masses>
   INTERPHASE_ALWAYS_INLINE void kick_and_begin_next(IndexRange share, const Masses& masses, double next_growth, DriftSlot& slot) {
     constexpr std::size_t piece = 512;
