@@ -53,7 +53,7 @@ target_link_libraries(interphase INTERFACE Eigen3::Eigen OpenMP::OpenMP_CXX)
 # MixedPrecision then runs scalar). These are the two code-generation flags the library passes
 # on to its users (no -O, no -march): neither changes a computed value; C++ code does not read
 # errno after <cmath> calls, and nothing here unmasks floating-point traps. Without them the
-# kernels run 2.4 times slower.
+# kernel loops stay scalar.
 target_compile_options(interphase INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno -fno-trapping-math>)
 
 # Flags for this project's own targets only; never forced on consumers.

@@ -1,10 +1,10 @@
 // Strain module benchmarks: owner assignment (Eq. 3-3) by ring search against brute force, and
 // the whole field (nearest d/r and O'Sullivan 2003) for an 8,000-particle snapshot at 1 D50 and
 // D50/4 spacing and on 10^6 grid points, at one and two threads.
-// Run: build/bench/bench_strain   (items_per_second = grid points per second)
-// Where first-touch page faults are slow (some VMs: ~10 us per 4 KiB page), fields of 10^6
-// points are dominated by faulting in their ~58 MB; GLIBC_TUNABLES=glibc.malloc.hugetlb=1
-// lets malloc use transparent huge pages and shows the computation itself.
+// Run: build/bench/bench/bench_strain   (items_per_second = grid points per second)
+// Where first-touch page faults are slow (on some virtual machines), fields of 10^6 points are
+// dominated by faulting in their ~58 MB; GLIBC_TUNABLES=glibc.malloc.hugetlb=1 lets malloc use
+// transparent huge pages and shows the computation itself.
 #include <benchmark/benchmark.h>
 
 #include <omp.h>

@@ -1,9 +1,9 @@
 // Thread scaling of a scene, measured so that a drifting machine cannot fake or hide it: one
 // world steps in short chunks that take turns (one thread on each CPU in turn, then two
-// threads, ...), so every configuration sees the same minutes of the machine. On this
-// project's 2-core virtual machine a core's speed changes by up to 1.4x from one minute to
-// the next, and the two cores differ by as much, so the ratio of two separate runs (one
-// thread, then two) came out anywhere from 1.2 to 2.1.
+// threads, ...), so every configuration sees the same minutes of the machine. Where a core's
+// speed drifts from one minute to the next (as a virtual machine's may) and cores differ from
+// one another, the ratio of two separate runs (one thread, then two) mixes that drift into the
+// speed-up.
 //
 //   bench_scene_threads SCENE.toml [--threads 2] [--chunk 500] [--steps N]
 //
@@ -94,9 +94,9 @@ void pin_calling_thread(const std::vector<int>& cpus) {
 }
 
 /// How long a cache line takes to cross from CPU `a` to CPU `b` and back, halved, ns: two
-/// threads pinned there pass a counter back and forth. Where a virtual machine's CPUs lie
-/// decides it (on this project's machines 50 ns on one host's placement, 190-200 ns on
-/// another's), and with it what lines that cross cores every step cost two threads.
+/// threads pinned there pass a counter back and forth. Where a virtual machine's CPUs lie on
+/// the host decides it (the same two CPUs can differ several times over between placements),
+/// and with it what lines that cross cores every step cost two threads.
 double line_transfer_ns(int a, int b) {
   struct alignas(64) Ball {
     std::atomic<std::int64_t> count{0};

@@ -9,7 +9,7 @@
 namespace interphase {
 
 /// Hertz (1882); Johnson, Contact Mechanics (1985), Eq. 4.23. In 2D the particles are spheres
-/// whose centres move in the plane, as PFC2D's "spherical particles" (DESIGN.md).
+/// whose centres move in the plane, as PFC2D's "spherical particles" (docs/physics.md).
 struct HertzNormal {
   static constexpr bool enabled = true;
   static constexpr std::string_view name = "hertz";

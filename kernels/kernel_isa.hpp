@@ -20,8 +20,8 @@
 #define INTERPHASE_TARGET_V4 \
   __attribute__((target("avx2,fma,bmi,bmi2,f16c,lzcnt,movbe,avx512f,avx512bw,avx512cd,avx512dq,avx512vl")))
 #else
-// GCC's generic tuning would halve AVX-512's width; the -march=native build on this project's
-// AMD EPYC uses 512-bit vectors and is the faster (README, Benchmarks).
+// GCC's generic tuning prefers 256-bit vectors, which would halve AVX-512's width; the kernel
+// loops have no cross-lane work, so full-width vectors evaluate twice the pairs an instruction.
 #define INTERPHASE_TARGET_V4                                                                        \
   __attribute__((target("avx2,fma,bmi,bmi2,f16c,lzcnt,movbe,avx512f,avx512bw,avx512cd,avx512dq,avx512vl," \
                         "prefer-vector-width=512")))

@@ -19,7 +19,7 @@ namespace interphase {
 /// `omega` may be null when the model has no rotation. Masses and moments of inertia follow
 /// from the radii (mass_model.hpp) rather than being gathered (four loads fewer a pair), and
 /// are formed as such, not as inverses: the pair's effective mass and rolling inertia then
-/// take two divisions instead of six (8 % more pairs per second, full model).
+/// take two divisions instead of six.
 struct PairKernelParticles {
   const double* x;
   const double* y;
@@ -168,7 +168,7 @@ INTERPHASE_ALWAYS_INLINE inline void pair_forces_body(const Model& model, const 
   const PairKernelResults<T> oc = out;
   const T h = T(dt);
   // Two plain loops, not one generic lambda: captured by reference, the arrays' pointers may
-  // alias the outputs as far as GCC knows, and the full model's loop stayed scalar.
+  // alias the outputs as far as GCC knows, which keeps the full model's loop scalar.
   if (pc.uniform_material >= 0) {
     const auto m = static_cast<std::size_t>(pc.uniform_material);
     const UniformConstants constants{table(m, m), pc.mass_coefficient[m]};

@@ -1,6 +1,6 @@
-// Writing strain grids: the grid CSV of DESIGN.md (x,y,owner,ux,uy,exx,eyy,exy,gamma_max,e_vol,
-// then e1,e2,theta1_deg,ratio,inside) and a VTK ImageData file (.vti, XML, ASCII) for
-// ParaView; both written atomically.
+// Writing strain grids: the strain grid CSV (docs/reference/outputs.md: x,y,owner,ux,uy,exx,
+// eyy,exy,gamma_max,e_vol, then e1,e2,theta1_deg,ratio,inside) and a VTK ImageData file (.vti,
+// XML, ASCII) for ParaView; both written atomically.
 #pragma once
 
 #include <cmath>

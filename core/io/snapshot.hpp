@@ -76,7 +76,8 @@ inline void append_number(std::string& out, std::int64_t v) {
   out.append(buf, r.ptr);
 }
 
-/// The snapshot CSV of DESIGN.md: `id,x,y,radius,rotation` then `vx,vy,omega`, SI units.
+/// The snapshot CSV (docs/reference/outputs.md): `id,x,y,radius,rotation` then `vx,vy,omega`,
+/// SI units.
 inline void write_snapshot_csv(const std::filesystem::path& path, const Snapshot& s) {
   std::string text = "id,x,y,radius,rotation,vx,vy,omega\n";
   text.reserve(text.size() + s.size() * 120);

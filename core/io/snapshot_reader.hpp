@@ -1,7 +1,8 @@
-// Reading snapshots back: the snapshot CSV of DESIGN.md (header row; id,x,y,radius,rotation
-// required, other columns ignored) and LAMMPS text dumps (ITEM: TIMESTEP / NUMBER OF ATOMS /
-// BOX BOUNDS / ATOMS), each particle remembering its line so that every error can name the
-// file, the line and the column; and matching two snapshots' particles by id.
+// Reading snapshots back: the snapshot CSV (docs/reference/outputs.md; header row;
+// id,x,y,radius,rotation required, other columns ignored) and LAMMPS text dumps (ITEM:
+// TIMESTEP / NUMBER OF ATOMS / BOX BOUNDS / ATOMS), each particle remembering its line so that
+// every error can name the file, the line and the column; and matching two snapshots'
+// particles by id.
 #pragma once
 
 #include <algorithm>

@@ -68,7 +68,7 @@ slurmd -D >/dev/null 2>&1 & pids+=($!)
 for _ in $(seq 100); do sinfo -h -o %T 2>/dev/null | grep -q idle && break; sleep 0.2; done
 sinfo -h -o %T | grep -q idle || { tail -20 "$work/slurmctld.log" "$work/slurmd.log"; echo "FAILED: the node did not come up"; exit 1; }
 
-# Two tiny interface shear cases (about 20 s each).
+# Two tiny interface shear cases (tests/cli/tiny-shear.toml).
 cp "$(dirname "${BASH_SOURCE[0]}")/../cli/tiny-shear.toml" "$work/shear.toml"
 cat > "$work/sweep.toml" <<'TOML'
 [sweep]

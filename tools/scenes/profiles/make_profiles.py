@@ -10,8 +10,9 @@ texture of a coextruded (spiked) geomembrane. Along the 88 mm rough section of t
   asperity height           lognormal, median `height` mm, log-standard deviation 0.4
   apex position             uniform in [0.3, 0.7] of the base
 
-Each profile is x,y in metres (the reader's format, DESIGN.md), the sheet at y = 0, seeded
-and reproducible: rerunning this script rewrites the same files.
+Each profile is x,y in metres (the format the scene key interface_shear.surface.profile reads,
+docs/reference/scene-keys.md), the sheet at y = 0, seeded and reproducible: rerunning this
+script rewrites the same files.
 """
 import math
 import os
