@@ -44,7 +44,7 @@
 #include <thread>
 #include <vector>
 
-#include "interphase/core/engine/team_sync.hpp"
+#include "interphase/core/engine/parallel/team_sync.hpp"
 #include "interphase/core/error.hpp"
 #include "interphase/core/scene/build_world.hpp"
 #include "scene_loader.hpp"

@@ -85,8 +85,7 @@ INTERPHASE_ALWAYS_INLINE inline void pair_contact(const Model& model, const Cons
   const T overlap = touching ? raw_overlap : T(0);
   // Coincident centres: any unit normal will do; this one avoids a division by zero.
   const T inv_dist = dist > T(0) ? T(1) / dist : T(0);
-  const T nx = dist > T(0) ? dx * inv_dist : T(1);
-  const T ny = dy * inv_dist;
+  const ContactFrame<T> frame{dist > T(0) ? dx * inv_dist : T(1), dy * inv_dist};
 
   ContactKinematics<T> c;
   c.overlap = overlap;
@@ -98,10 +97,10 @@ INTERPHASE_ALWAYS_INLINE inline void pair_contact(const Model& model, const Cons
   c.m_eff = mi * mj / (mi + mj);
   const T dvx = T(p.vx[j] - p.vx[i]);
   const T dvy = T(p.vy[j] - p.vy[i]);
-  c.v_n = dvx * nx + dvy * ny;
+  c.v_n = frame.normal(dvx, dvy);
   // Lever arms to the contact point at mid-overlap.
   const T ai = ri - T(0.5) * overlap, aj = rj - T(0.5) * overlap;
-  c.v_t = -dvx * ny + dvy * nx;
+  c.v_t = frame.tangential(dvx, dvy);
   c.omega_rel = T(0);
   c.i_roll = T(0);
   if constexpr (Model::needs_rotation) {
@@ -123,9 +122,8 @@ INTERPHASE_ALWAYS_INLINE inline void pair_contact(const Model& model, const Cons
   const ContactForce<T> f = model.evaluate(params, c, touching, dt, st, sr);
   if constexpr (Model::has_friction) pairs.spring_t[k] = st;
   if constexpr (Model::has_rolling) pairs.spring_r[k] = sr;
-  // t = (-n_y, n_x)
-  out.fx[k] = f.f_n * nx - f.f_t * ny;
-  out.fy[k] = f.f_n * ny + f.f_t * nx;
+  out.fx[k] = frame.force_x(f);
+  out.fy[k] = frame.force_y(f);
   if constexpr (Model::needs_rotation) {
     out.torque_i[k] = -ai * f.f_t + f.m_roll;
     out.torque_j[k] = -aj * f.f_t - f.m_roll;

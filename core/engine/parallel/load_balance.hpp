@@ -9,7 +9,7 @@
 
 #include <omp.h>
 
-#include "parallel.hpp"
+#include "../parallel.hpp"
 
 namespace interphase {
 
