@@ -6,6 +6,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 set(INTERPHASE_CLI_SOURCES
   cli/scene_loader.cpp
+  cli/scene_reference.cpp
   cli/cli.cpp
   cli/run_scene.cpp
   cli/run_interface_shear.cpp

@@ -16,6 +16,7 @@
 #include "orient_command.hpp"
 #include "run_scene.hpp"
 #include "scene_loader.hpp"
+#include "scene_reference.hpp"
 #include "strain_command.hpp"
 #include "sweep_command.hpp"
 
@@ -81,6 +82,10 @@ int interphase_main(int argc, char** argv) {
   CLI::App* bands = add_bands_command(app, bands_args);
   SweepArgs sweep_args;
   CLI::App* sweep = add_sweep_command(app, sweep_args);
+  CLI::App* reference = app.add_subcommand("reference", "Print reference documentation generated from the program");
+  reference->require_subcommand(1);
+  CLI::App* scene_keys = reference->add_subcommand(
+      "scene-keys", "Print every key of the scene and sweep files as Markdown (docs/reference/scene-keys.md)");
 
   try {
     app.parse(argc, argv);
@@ -118,6 +123,10 @@ int interphase_main(int argc, char** argv) {
     if (strain->parsed()) return run_strain(strain_args, std::cout);
     if (bands->parsed()) return run_bands(bands_args, std::cout);
     if (sweep->parsed()) return run_sweep(sweep_args, std::cout);
+    if (scene_keys->parsed()) {
+      std::cout << scene_keys_markdown() << std::flush;
+      return 0;
+    }
     std::cerr << "interphase: error: no command given\n";
     return exit_input;
   } catch (const InputError& e) {

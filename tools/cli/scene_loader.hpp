@@ -1,8 +1,10 @@
-// Reads a generic scene file (TOML, DESIGN.md "The scene file") into a validated SceneSpec.
+// Reads a scene file (TOML; its keys: docs/reference/scene-keys.md) into a validated SceneSpec.
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "interphase/core/scene/scene_spec.hpp"
@@ -22,5 +24,21 @@ namespace interphase::cli {
 ///   `--set <KEY>: <reason>`                         for a malformed override
 scene::SceneSpec load_scene(const std::filesystem::path& file,
                             const std::vector<std::string>& overrides = {});
+
+/// The loader's own lists of the keys each table accepts (for the key reference,
+/// scene_reference.hpp, and its test), by the table's dotted path: "" for the top level (its
+/// tables), "model", "materials" for each [[materials]] entry, "interface_shear.surface", ...
+/// A scene with [interface_shear] accepts no other top-level table.
+std::map<std::string, std::vector<std::string_view>> scene_known_keys();
+
+/// The names each choice key accepts, by its dotted path: "model.rolling" -> "none", "epsd".
+std::map<std::string, std::vector<std::string_view>> scene_choices();
+
+/// The name a choice key gives a value, as written in the scene file.
+std::string_view choice_name(scene::RollingModel v);
+std::string_view choice_name(scene::MassModel v);
+std::string_view choice_name(interphase::MassModel v);
+std::string_view choice_name(scene::SurfaceKind v);
+std::string_view choice_name(scene::InterfaceShearSpec::Precision v);
 
 }  // namespace interphase::cli

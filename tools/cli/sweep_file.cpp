@@ -258,6 +258,11 @@ Sweep load_sweep(const fs::path& file) {
   return sweep;
 }
 
+std::map<std::string, std::vector<std::string_view>> sweep_known_keys() {
+  const auto list = [](Keys keys) { return std::vector<std::string_view>(keys.begin(), keys.end()); };
+  return {{"", list(sweep_top_keys)}, {"sweep", list(sweep_keys)}, {"sweep.slurm", list(slurm_keys)}, {"sweep.vary.KEY", list(range_keys)}};
+}
+
 nlohmann::json sweep_json(const Sweep& sweep) {
   nlohmann::json cases = nlohmann::json::array();
   for (const auto& k : sweep.cases) cases.push_back({{"name", k.name}, {"values", k.values}, {"overrides", k.overrides}});

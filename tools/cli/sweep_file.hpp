@@ -5,7 +5,9 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace interphase::cli {
@@ -52,6 +54,11 @@ struct Sweep {
 /// case's scene is loaded (load_scene with its overrides) before the sweep is accepted.
 /// Throws InputError naming the file, line and key, or the case, and the reason.
 Sweep load_sweep(const std::filesystem::path& file);
+
+/// The reader's own lists of the keys each table of a sweep file accepts (for the key
+/// reference, scene_reference.hpp), by the table's dotted path: "" for the top level,
+/// "sweep", "sweep.slurm", and "sweep.vary.KEY" for a range {from, to, step} of [sweep.vary].
+std::map<std::string, std::vector<std::string_view>> sweep_known_keys();
 
 /// The sweep as DIR/sweep.json records it, and back (InputError naming `where` if malformed).
 nlohmann::json sweep_json(const Sweep& sweep);
