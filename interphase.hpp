@@ -1,11 +1,9 @@
 // The umbrella header: the whole header-only engine (what `#include <interphase/interphase.hpp>` gives).
 #pragma once
 
-#include "core/error.hpp"
-#include "core/version.hpp"
 #include "core/analysis/band_orientation.hpp"
-#include "core/analysis/stress_peak.hpp"
 #include "core/analysis/shear_band.hpp"
+#include "core/analysis/stress_peak.hpp"
 #include "core/engine/aligned_vector.hpp"
 #include "core/engine/cell_list.hpp"
 #include "core/engine/energy_audit.hpp"
@@ -16,9 +14,11 @@
 #include "core/engine/time_step.hpp"
 #include "core/engine/wall.hpp"
 #include "core/engine/world.hpp"
+#include "core/error.hpp"
 #include "core/io/grid_writer.hpp"
 #include "core/io/snapshot_reader.hpp"
 #include "core/strain/strain.hpp"
+#include "core/version.hpp"
 #include "kernels/contact_model.hpp"
 #include "kernels/kernel_isa.hpp"
 #include "kernels/mass_model.hpp"

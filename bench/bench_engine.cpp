@@ -61,7 +61,8 @@ void full_step(benchmark::State& state) {
   state.counters["footprint_bytes_per_particle"] =
       static_cast<double>(w.footprint_bytes()) / static_cast<double>(w.size());
   w.refresh_neighbours();
-  state.counters["peak_bytes_per_particle"] = static_cast<double>(w.peak_footprint_bytes()) / static_cast<double>(w.size());
+  state.counters["peak_bytes_per_particle"] =
+      static_cast<double>(w.peak_footprint_bytes()) / static_cast<double>(w.size());
   state.counters["rebuilds"] = static_cast<double>(w.statistics().neighbour_rebuilds);
 }
 
@@ -141,21 +142,49 @@ BENCHMARK_TEMPLATE(contact_kernel, FullModel, false, float)->Arg(64000)->Unit(be
 BENCHMARK_TEMPLATE(contact_kernel, NoRollingModel, true)->Arg(64000)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(contact_kernel, FrictionlessModel, true)->Arg(64000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(cell_list_build)->Arg(8000)->Arg(64000)->Unit(benchmark::kMicrosecond);
-BENCHMARK_TEMPLATE(full_step, FullModel)->Args({8000, 1})->Args({8000, 2})->Args({64000, 1})->Args({64000, 2})
-    ->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK_TEMPLATE(full_step, FullModel)
+    ->Args({8000, 1})
+    ->Args({8000, 2})
+    ->Args({64000, 1})
+    ->Args({64000, 2})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
 // Cost against particle count (bench/scaling.py draws it): one thread, 2,000 to 1,000,000.
-BENCHMARK_TEMPLATE(full_step, FullModel)->Name("scaling/full_step<FullModel>")->ArgsProduct({{2000, 8000, 32000, 128000, 512000, 1000000}, {1}})
-    ->Unit(benchmark::kMicrosecond)->UseRealTime();
-BENCHMARK_TEMPLATE(full_step, FullModel, MixedPrecision)->Args({8000, 1})->Args({64000, 1})
-    ->Unit(benchmark::kMicrosecond)->UseRealTime();
-BENCHMARK_TEMPLATE(full_step, NoRollingModel)->Args({8000, 1})->Args({64000, 1})->Unit(benchmark::kMicrosecond)->UseRealTime();
-BENCHMARK_TEMPLATE(full_step, FrictionlessModel)->Args({8000, 1})->Args({64000, 1})->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK_TEMPLATE(full_step, FullModel)
+    ->Name("scaling/full_step<FullModel>")
+    ->ArgsProduct({{2000, 8000, 32000, 128000, 512000, 1000000}, {1}})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
+BENCHMARK_TEMPLATE(full_step, FullModel, MixedPrecision)
+    ->Args({8000, 1})
+    ->Args({64000, 1})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
+BENCHMARK_TEMPLATE(full_step, NoRollingModel)
+    ->Args({8000, 1})
+    ->Args({64000, 1})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
+BENCHMARK_TEMPLATE(full_step, FrictionlessModel)
+    ->Args({8000, 1})
+    ->Args({64000, 1})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
 
-BENCHMARK_TEMPLATE(diagnostics, 0)->Name("diagnostics/max_overlap_ratio")->ArgsProduct({{64000}, {1, 2}})
-    ->Unit(benchmark::kMicrosecond)->UseRealTime();
-BENCHMARK_TEMPLATE(diagnostics, 1)->Name("diagnostics/energy")->ArgsProduct({{64000}, {1, 2}})
-    ->Unit(benchmark::kMicrosecond)->UseRealTime();
-BENCHMARK_TEMPLATE(diagnostics, 2)->Name("diagnostics/current_mode_steps")->ArgsProduct({{64000}, {1, 2}})
-    ->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK_TEMPLATE(diagnostics, 0)
+    ->Name("diagnostics/max_overlap_ratio")
+    ->ArgsProduct({{64000}, {1, 2}})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
+BENCHMARK_TEMPLATE(diagnostics, 1)
+    ->Name("diagnostics/energy")
+    ->ArgsProduct({{64000}, {1, 2}})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
+BENCHMARK_TEMPLATE(diagnostics, 2)
+    ->Name("diagnostics/current_mode_steps")
+    ->ArgsProduct({{64000}, {1, 2}})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
 
 BENCHMARK_MAIN();

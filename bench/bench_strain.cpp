@@ -33,11 +33,13 @@ struct Snapshots {
     const double s = 0.7e-3;
     for (int j = 0; j < 50; ++j)
       for (int i = 0; i < 160; ++i) {
-        const double px = (i + 0.5 * (j % 2) + 0.3 * (u(rng) - 0.5)) * s, py = (j * std::sqrt(3.0) / 2.0 + 0.3 * (u(rng) - 0.5)) * s;
+        const double px = (i + 0.5 * (j % 2) + 0.3 * (u(rng) - 0.5)) * s,
+                     py = (j * std::sqrt(3.0) / 2.0 + 0.3 * (u(rng) - 0.5)) * s;
         const double decay = std::exp(-py / 3e-3);
         id.push_back(static_cast<std::int64_t>(id.size()));
         x.push_back(px), y.push_back(py), radius.push_back((0.175 + 0.35 * u(rng)) * 1e-3), rotation.push_back(0.0);
-        x1.push_back(px - 1e-3 * decay), y1.push_back(py + 2e-5 * (1.0 - decay)), rotation1.push_back(-0.17 * decay + 0.01 * (u(rng) - 0.5));
+        x1.push_back(px - 1e-3 * decay), y1.push_back(py + 2e-5 * (1.0 - decay)),
+            rotation1.push_back(-0.17 * decay + 0.01 * (u(rng) - 0.5));
       }
   }
   [[nodiscard]] Particles ref() const { return {id, x, y, radius, rotation}; }
@@ -99,8 +101,14 @@ void whole_field(benchmark::State& state) {
 
 BENCHMARK(owners_ring_search)->ArgsProduct({{1, 4, 0}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(owners_brute_force)->ArgsProduct({{1, 4}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_TEMPLATE(whole_field, GreenStrain, NearestRatio)->ArgsProduct({{1, 4, 0}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_TEMPLATE(whole_field, GreenStrain, NearestRatio)
+    ->ArgsProduct({{1, 4, 0}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK_TEMPLATE(whole_field, SmallStrain, NearestRatio)->Args({4, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_TEMPLATE(whole_field, GreenStrain, OSullivan2003)->ArgsProduct({{1, 4}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_TEMPLATE(whole_field, GreenStrain, OSullivan2003)
+    ->ArgsProduct({{1, 4}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 BENCHMARK_MAIN();

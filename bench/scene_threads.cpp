@@ -33,13 +33,13 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <functional>
-#include <stdexcept>
 #include <cstdint>
 #include <cstdio>
 #include <exception>
+#include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -200,7 +200,8 @@ std::vector<CountResult> measure(const scene::SceneSpec& spec, const Options& o)
   }
   pin_calling_thread(cpus);
   std::printf("%zu particles, %s, chunks of %lld steps taking turns, %lld steps at each count\n", world.size(),
-              Model::describe().c_str(), static_cast<long long>(o.chunk), static_cast<long long>(results.front().steps));
+              Model::describe().c_str(), static_cast<long long>(o.chunk),
+              static_cast<long long>(results.front().steps));
   if (world.size() < parallel_threshold && world.neighbours().size() < parallel_threshold)
     std::printf("note: below %zu particles and pairs the engine keeps its loops on one thread: every count runs one\n",
                 parallel_threshold);
@@ -210,7 +211,8 @@ std::vector<CountResult> measure(const scene::SceneSpec& spec, const Options& o)
 int run(const Options& o) {
   const scene::SceneSpec spec = cli::load_scene(o.scene);
   if (spec.interface_shear)
-    throw InputError(o.scene + ": an interface shear scene prepares its sample first; give a generic scene "
+    throw InputError(o.scene +
+                     ": an interface shear scene prepares its sample first; give a generic scene "
                      "(bench/compare-lammps writes one)");
   // The line's crossing before and after the timed chunks, between the first two CPUs.
   const std::vector<int> cpus = allowed_cpus();
@@ -223,9 +225,15 @@ int run(const Options& o) {
   time_crossing();
   std::vector<CountResult> results;
   switch (scene::choose_bundle(spec)) {
-    case scene::ModelBundle::full: results = measure<FullModel>(spec, o); break;
-    case scene::ModelBundle::no_rolling: results = measure<NoRollingModel>(spec, o); break;
-    case scene::ModelBundle::frictionless: results = measure<FrictionlessModel>(spec, o); break;
+    case scene::ModelBundle::full:
+      results = measure<FullModel>(spec, o);
+      break;
+    case scene::ModelBundle::no_rolling:
+      results = measure<NoRollingModel>(spec, o);
+      break;
+    case scene::ModelBundle::frictionless:
+      results = measure<FrictionlessModel>(spec, o);
+      break;
   }
   time_crossing();
   const double n = static_cast<double>(spec.particles.size());

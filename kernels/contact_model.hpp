@@ -37,13 +37,13 @@ concept DampingSlot = ContactSlot<S> && requires(const S& s, double m, double k)
 };
 
 template <class S>
-concept TangentialSlot = ContactSlot<S> && (!S::enabled || requires(const PairParams& p, double v, double& h) {
+concept TangentialSlot = ContactSlot<S> &&(!S::enabled || requires(const PairParams& p, double v, double& h) {
   { S::stiffness(p, v) } -> std::same_as<double>;
   { S::apply(p, v, v, v, v, v, h) } -> std::same_as<double>;
 });
 
 template <class S>
-concept RollingSlot = ContactSlot<S> && (!S::enabled || requires(const PairParams& p, double v, double& h) {
+concept RollingSlot = ContactSlot<S> &&(!S::enabled || requires(const PairParams& p, double v, double& h) {
   { S::stiffness(p, v, v) } -> std::same_as<double>;
   { S::apply(p, v, v, v, v, v, v, v, h) } -> std::same_as<double>;
 });
@@ -83,8 +83,8 @@ struct ContactModel {
   /// rolling. Springs are updated in place; outside contact (overlap <= 0) everything is zero
   /// and the springs are dropped. No attraction: F_n = max(F_e - c_n v_n, 0).
   template <class T>
-  INTERPHASE_ALWAYS_INLINE ContactForce<T> evaluate(const PairParams& p, const ContactKinematics<T>& c, bool touching, T dt,
-                           T& spring_t, T& spring_r) const noexcept {
+  INTERPHASE_ALWAYS_INLINE ContactForce<T> evaluate(const PairParams& p, const ContactKinematics<T>& c, bool touching,
+                                                    T dt, T& spring_t, T& spring_r) const noexcept {
     const T k_n = Normal::stiffness(p, c.sqrt_rd);
     const T f_elastic = Normal::force(p, c.overlap, c.sqrt_rd);
     const T c_n = damping.normal(c.m_eff, k_n);

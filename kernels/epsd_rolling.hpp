@@ -34,8 +34,8 @@ struct EpsdRolling {
 
   /// Returns the rolling moment on i and updates the spring moment `spring`.
   template <class T>
-  INTERPHASE_ALWAYS_INLINE static T apply(const PairParams& p, T k_r, T ratio, T i_roll, T omega_rel, T r_eff, T f_n, T dt,
-                 T& spring) noexcept {
+  INTERPHASE_ALWAYS_INLINE static T apply(const PairParams& p, T k_r, T ratio, T i_roll, T omega_rel, T r_eff, T f_n,
+                                          T dt, T& spring) noexcept {
     const T trial = spring - k_r * omega_rel * dt;
     const T limit = T(p.rolling) * r_eff * f_n;
     const bool full = std::abs(trial) >= limit;

@@ -22,9 +22,10 @@
 #else
 // GCC's generic tuning prefers 256-bit vectors, which would halve AVX-512's width; the kernel
 // loops have no cross-lane work, so full-width vectors evaluate twice the pairs an instruction.
-#define INTERPHASE_TARGET_V4                                                                        \
-  __attribute__((target("avx2,fma,bmi,bmi2,f16c,lzcnt,movbe,avx512f,avx512bw,avx512cd,avx512dq,avx512vl," \
-                        "prefer-vector-width=512")))
+#define INTERPHASE_TARGET_V4                                                                   \
+  __attribute__((                                                                              \
+      target("avx2,fma,bmi,bmi2,f16c,lzcnt,movbe,avx512f,avx512bw,avx512cd,avx512dq,avx512vl," \
+             "prefer-vector-width=512")))
 #endif
 #else
 #define INTERPHASE_KERNEL_DISPATCH 0
@@ -37,9 +38,12 @@ inline constexpr KernelIsa all_kernel_isas[] = {KernelIsa::baseline, KernelIsa::
 
 [[nodiscard]] constexpr const char* kernel_isa_name(KernelIsa isa) noexcept {
   switch (isa) {
-    case KernelIsa::avx2: return "avx2";
-    case KernelIsa::avx512: return "avx512";
-    case KernelIsa::baseline: break;
+    case KernelIsa::avx2:
+      return "avx2";
+    case KernelIsa::avx512:
+      return "avx512";
+    case KernelIsa::baseline:
+      break;
   }
   return "baseline";
 }
@@ -78,7 +82,9 @@ inline std::atomic<KernelIsa>& kernel_isa_in_use() noexcept {
 }
 }  // namespace detail
 /// The instruction set the kernels run with now.
-[[nodiscard]] inline KernelIsa kernel_isa() noexcept { return detail::kernel_isa_in_use().load(std::memory_order_relaxed); }
+[[nodiscard]] inline KernelIsa kernel_isa() noexcept {
+  return detail::kernel_isa_in_use().load(std::memory_order_relaxed);
+}
 /// Runs the kernels with at most `isa` from now on (to compare paths, or to reproduce another
 /// machine's rounding); `isa` above what is available gives what is available. Returns the
 /// instruction set in use after the call. Only a dispatching build can go below its own target.
@@ -111,9 +117,12 @@ template <class Body>
 INTERPHASE_ALWAYS_INLINE inline decltype(auto) with_kernel_isa(const Body& body) {
 #if INTERPHASE_KERNEL_DISPATCH
   switch (kernel_isa()) {
-    case KernelIsa::avx512: return detail::call_avx512(body);
-    case KernelIsa::avx2: return detail::call_avx2(body);
-    case KernelIsa::baseline: break;
+    case KernelIsa::avx512:
+      return detail::call_avx512(body);
+    case KernelIsa::avx2:
+      return detail::call_avx2(body);
+    case KernelIsa::baseline:
+      break;
   }
 #endif
   return body();

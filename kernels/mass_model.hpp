@@ -26,7 +26,9 @@ struct MassProperties {
   return (model == MassModel::sphere ? 4.0 / 3.0 * std::numbers::pi : std::numbers::pi) * density;
 }
 /// f in I = f m r^2.
-[[nodiscard]] constexpr double inertia_factor(MassModel model) noexcept { return model == MassModel::sphere ? 0.4 : 0.5; }
+[[nodiscard]] constexpr double inertia_factor(MassModel model) noexcept {
+  return model == MassModel::sphere ? 0.4 : 0.5;
+}
 
 /// w in m = c r^2 (w r + 1 - w): 1 for spheres, 0 for disks. A weight rather than a flag, so
 /// that vectorised loops need no select.

@@ -62,9 +62,9 @@ namespace detail {
 /// cancellation when T is narrower (MixedPrecision); the rest follows in T. Always inlined,
 /// so the loop around it can be vectorised.
 template <class Model, class T, class Constants>
-INTERPHASE_ALWAYS_INLINE inline void pair_contact(const Model& model, const Constants& constants,
-                                                  PairKernelParticles p, PairKernelPairs pairs,
-                                                  PairKernelResults<T> out, std::size_t k, T dt) {
+INTERPHASE_ALWAYS_INLINE inline void pair_contact(const Model& model, const Constants& constants, PairKernelParticles p,
+                                                  PairKernelPairs pairs, PairKernelResults<T> out, std::size_t k,
+                                                  T dt) {
   const std::int32_t i = pairs.i[k];
   const std::int32_t j = pairs.j[k];
   const double dx_d = p.x[j] - p.x[i];
@@ -133,7 +133,8 @@ INTERPHASE_ALWAYS_INLINE inline void pair_contact(const Model& model, const Cons
 /// The constants of a pair, gathered by the particles' materials.
 struct GatheredConstants {
   PairTable::View table;
-  INTERPHASE_ALWAYS_INLINE PairParams operator()(const PairKernelParticles& p, std::int32_t i, std::int32_t j) const noexcept {
+  INTERPHASE_ALWAYS_INLINE PairParams operator()(const PairKernelParticles& p, std::int32_t i,
+                                                 std::int32_t j) const noexcept {
     return table(static_cast<std::size_t>(p.material[i]) * table.materials + static_cast<std::size_t>(p.material[j]));
   }
   INTERPHASE_ALWAYS_INLINE double mass_coefficient(const PairKernelParticles& p, std::int32_t i) const noexcept {
@@ -144,9 +145,11 @@ struct GatheredConstants {
 /// The constants every pair shares when all particles are of one material.
 struct UniformConstants {
   PairParams params;
-  INTERPHASE_ALWAYS_INLINE PairParams operator()(const PairKernelParticles&, std::int32_t, std::int32_t) const noexcept {
+  INTERPHASE_ALWAYS_INLINE PairParams operator()(const PairKernelParticles&, std::int32_t,
+                                                 std::int32_t) const noexcept {
     // Member by member: a whole-struct copy inside the loop stops GCC from vectorising it.
-    return {params.e_star, params.g_star, params.hertz, params.kn_factor, params.kt_factor, params.sliding, params.rolling};
+    return {params.e_star,    params.g_star,  params.hertz,  params.kn_factor,
+            params.kt_factor, params.sliding, params.rolling};
   }
   double mass_coefficient_of_all;
   INTERPHASE_ALWAYS_INLINE double mass_coefficient(const PairKernelParticles&, std::int32_t) const noexcept {
@@ -188,7 +191,8 @@ template <class Model, class T>
 void compute_pair_forces(const Model& model, const PairTable& table, const PairKernelParticles& p,
                          const PairKernelPairs& pairs, const PairKernelResults<T>& out, std::size_t begin,
                          std::size_t end, double dt) {
-  with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE { detail::pair_forces_body(model, table, p, pairs, out, begin, end, dt); });
+  with_kernel_isa(
+      [&]() INTERPHASE_ALWAYS_INLINE { detail::pair_forces_body(model, table, p, pairs, out, begin, end, dt); });
 }
 
 /// The same pairs one at a time, never vectorised: the reference the SIMD path is tested against.

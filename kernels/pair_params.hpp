@@ -20,18 +20,17 @@ struct ElasticMaterial {
 
 /// Constants of one material pair, precomputed so the kernel does no divisions on them.
 struct PairParams {
-  double e_star = 0.0;       ///< E*: 1/E* = (1-nu1^2)/E1 + (1-nu2^2)/E2
-  double g_star = 0.0;       ///< G*: 1/G* = (2-nu1)/G1 + (2-nu2)/G2
-  double hertz = 0.0;        ///< 4/3 E*, so F_n = hertz sqrt(R*) d^1.5
-  double kn_factor = 0.0;    ///< 2 E*, so k_n = dF_n/dd = kn_factor sqrt(R* d)
-  double kt_factor = 0.0;    ///< 8 G*, so k_t = kt_factor sqrt(R* d) (Mindlin no-slip)
-  double sliding = 0.0;      ///< Coulomb coefficient mu
-  double rolling = 0.0;      ///< rolling friction mu_r
+  double e_star = 0.0;     ///< E*: 1/E* = (1-nu1^2)/E1 + (1-nu2^2)/E2
+  double g_star = 0.0;     ///< G*: 1/G* = (2-nu1)/G1 + (2-nu2)/G2
+  double hertz = 0.0;      ///< 4/3 E*, so F_n = hertz sqrt(R*) d^1.5
+  double kn_factor = 0.0;  ///< 2 E*, so k_n = dF_n/dd = kn_factor sqrt(R* d)
+  double kt_factor = 0.0;  ///< 8 G*, so k_t = kt_factor sqrt(R* d) (Mindlin no-slip)
+  double sliding = 0.0;    ///< Coulomb coefficient mu
+  double rolling = 0.0;    ///< rolling friction mu_r
 };
 
 /// Mindlin's and Hertz's effective moduli of a pair (Johnson 1985, ch. 4 and 7).
-inline PairParams make_pair_params(const ElasticMaterial& a, const ElasticMaterial& b, double sliding,
-                                   double rolling) {
+inline PairParams make_pair_params(const ElasticMaterial& a, const ElasticMaterial& b, double sliding, double rolling) {
   PairParams p;
   const double ea = a.young_modulus(), eb = b.young_modulus();
   p.e_star = 1.0 / ((1.0 - a.poisson * a.poisson) / ea + (1.0 - b.poisson * b.poisson) / eb);
@@ -53,7 +52,8 @@ class PairTable {
     const double *e_star, *g_star, *hertz, *kn_factor, *kt_factor, *sliding, *rolling;
     std::size_t materials;
     [[nodiscard]] PairParams operator()(std::size_t index) const noexcept {
-      return {e_star[index], g_star[index], hertz[index], kn_factor[index], kt_factor[index], sliding[index], rolling[index]};
+      return {e_star[index],    g_star[index],  hertz[index],  kn_factor[index],
+              kt_factor[index], sliding[index], rolling[index]};
     }
   };
 
@@ -76,7 +76,8 @@ class PairTable {
   [[nodiscard]] PairParams operator()(std::size_t a, std::size_t b) const noexcept { return view()(a * n_ + b); }
   [[nodiscard]] std::size_t materials() const noexcept { return n_; }
   [[nodiscard]] View view() const noexcept {
-    return {e_star_.data(), g_star_.data(), hertz_.data(), kn_.data(), kt_.data(), sliding_.data(), rolling_.data(), n_};
+    return {e_star_.data(), g_star_.data(),  hertz_.data(),   kn_.data(),
+            kt_.data(),     sliding_.data(), rolling_.data(), n_};
   }
   /// Every pair's constants (each pair twice, as (a, b) and (b, a)).
   [[nodiscard]] std::vector<PairParams> entries() const {
@@ -86,7 +87,9 @@ class PairTable {
   }
 
  private:
-  std::array<std::vector<double>*, 7> arrays() { return {&e_star_, &g_star_, &hertz_, &kn_, &kt_, &sliding_, &rolling_}; }
+  std::array<std::vector<double>*, 7> arrays() {
+    return {&e_star_, &g_star_, &hertz_, &kn_, &kt_, &sliding_, &rolling_};
+  }
 
   std::size_t n_ = 0;
   std::vector<double> e_star_, g_star_, hertz_, kn_, kt_, sliding_, rolling_;

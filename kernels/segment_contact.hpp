@@ -11,7 +11,7 @@ namespace interphase {
 /// Contact geometry of a particle against one feature of a polyline.
 struct SegmentContact {
   bool touching = false;
-  double overlap = 0.0;  ///< r - distance to the feature, m
+  double overlap = 0.0;       ///< r - distance to the feature, m
   double nx = 0.0, ny = 0.0;  ///< unit normal from the particle centre towards the wall
   double px = 0.0, py = 0.0;  ///< the closest point on the wall
 };
@@ -49,8 +49,8 @@ inline constexpr std::int32_t segment_feature(std::size_t s) noexcept { return s
 /// polyline's last vertex. A vertex is thus counted once, by one segment, and on the boundary
 /// between a face region and a vertex region both give the same contact.
 /// Returns the feature number, or -1 when the disk touches none of this segment's features.
-inline std::int32_t polyline_segment_contact(const double* xs, const double* ys, std::size_t n, std::size_t s,
-                                             double x, double y, double r, SegmentContact& out) noexcept {
+inline std::int32_t polyline_segment_contact(const double* xs, const double* ys, std::size_t n, std::size_t s, double x,
+                                             double y, double r, SegmentContact& out) noexcept {
   const double ax = xs[s], ay = ys[s], bx = xs[s + 1], by = ys[s + 1];
   const double t = segment_parameter(ax, ay, bx, by, x, y);
   if (t > 0.0 && t < 1.0) {

@@ -14,9 +14,13 @@ struct NoDamping {
   static constexpr bool enabled = false;
   static constexpr std::string_view name = "none";
   template <class T>
-  INTERPHASE_ALWAYS_INLINE T normal(T, T) const noexcept { return T(0); }
+  INTERPHASE_ALWAYS_INLINE T normal(T, T) const noexcept {
+    return T(0);
+  }
   template <class T>
-  INTERPHASE_ALWAYS_INLINE T tangential(T, T) const noexcept { return T(0); }
+  INTERPHASE_ALWAYS_INLINE T tangential(T, T) const noexcept {
+    return T(0);
+  }
 };
 
 /// Dashpots c = 2 zeta sqrt(m* k) with the current tangent stiffness k of each mode, as PFC's

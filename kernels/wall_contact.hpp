@@ -15,9 +15,9 @@ namespace interphase {
 
 /// What the wall evaluator reads of the particle (body i).
 struct WallContactParticle {
-  double vx, vy;        ///< velocity, m/s
-  double omega = 0.0;   ///< spin, rad/s (read only by models with rotation)
-  double radius, mass;  ///< m, kg
+  double vx, vy;         ///< velocity, m/s
+  double omega = 0.0;    ///< spin, rad/s (read only by models with rotation)
+  double radius, mass;   ///< m, kg
   double inertia = 0.0;  ///< moment of inertia about the centre, kg m^2 (read only with rolling)
 };
 
@@ -35,9 +35,10 @@ struct WallContactForce {
 /// that point (Ai et al. 2011, Eq. 15, with the wall's term infinite).
 template <class Model>
 INTERPHASE_ALWAYS_INLINE inline WallContactForce wall_contact_force(const Model& model, const PairParams& p,
-                                                                    const SegmentContact& g, const WallContactParticle& b,
-                                                                    double wall_vx, double wall_vy, double dt,
-                                                                    double& spring_t, double& spring_r) noexcept {
+                                                                    const SegmentContact& g,
+                                                                    const WallContactParticle& b, double wall_vx,
+                                                                    double wall_vy, double dt, double& spring_t,
+                                                                    double& spring_r) noexcept {
   const ContactFrame<double> frame{g.nx, g.ny};
   const double lever = b.radius - g.overlap;
   ContactKinematics<double> kin;

@@ -4,6 +4,10 @@ add_subdirectory(unit)
 add_subdirectory(cli)
 add_subdirectory(packaging)
 
+# Every C++ file as clang-format-14 writes it with .clang-format (skipped without clang-format-14).
+add_test(NAME format COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/format/check_format.sh" "${PROJECT_SOURCE_DIR}")
+set_tests_properties(format PROPERTIES LABELS "format" SKIP_RETURN_CODE 77)
+
 # The Slurm job array that `interphase sweep --emit slurm` writes, run on a single-node Slurm
 # started by the script (skipped without root or slurm-wlm).
 add_test(NAME slurm_sweep COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/slurm/run_emitted_sweep.sh" "$<TARGET_FILE:interphase_exe>")

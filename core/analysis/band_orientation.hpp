@@ -123,8 +123,7 @@ inline double reduce_line_angle(double theta) noexcept {
 
 /// Throws InputError, naming the parameter and the reason, unless the inputs lie in the
 /// domain stated at the top of this header.
-inline void validate_orientation_inputs(double phi, double psi, double beta,
-                                        const OrientationInputNames& names = {}) {
+inline void validate_orientation_inputs(double phi, double psi, double beta, const OrientationInputNames& names = {}) {
   detail::check_phi_psi(phi, psi, names);
   detail::check_beta(beta, names.beta);
 }

@@ -110,10 +110,10 @@ inline constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 /// of shearing): D50, the top of the rough surface, its x extent and the box.
 struct BandFrame {
   double d50 = 0.0;
-  double surface_top = 0.0;              ///< the highest point of the rough surface (y)
+  double surface_top = 0.0;               ///< the highest point of the rough surface (y)
   double rough_x0 = 0.0, rough_x1 = 0.0;  ///< the rough section, between the dead zones
-  double box_height = 0.0;               ///< the top wall's nominal height above the base
-  double box_bottom = 0.0;               ///< the base (the dead zones' y)
+  double box_height = 0.0;                ///< the top wall's nominal height above the base
+  double box_bottom = 0.0;                ///< the base (the dead zones' y)
 
   [[nodiscard]] double z_of(double y) const noexcept { return (y - surface_top) / d50; }
   [[nodiscard]] double rough_length() const noexcept { return rough_x1 - rough_x0; }
@@ -122,15 +122,15 @@ struct BandFrame {
 
 /// The thresholds stated at the top of this header.
 struct BandOptions {
-  double level = 0.5;          ///< f: band edge at q_bg + f (q_0 - q_bg)
-  double mound_level = 0.25;   ///< f_m: mound outline
-  double min_contrast = 2.0;   ///< q_0 must be at least this multiple of q_bg
-  double min_drop = 0.1;       ///< columns: least fraction of the boundary displacement across the band
-  double min_strain = 1e-6;    ///< strain: least band value of gamma_max (below: round-off of a rigid motion)
-  double min_rupture = 0.1;    ///< rupture bands: least (w_max - q_bg) / (q_0 - q_bg)
-  std::size_t persistence = 3; ///< an edge needs this many samples in a row below the level
-  double min_elongation = 1.5; ///< orientation: least sqrt(lambda_1 / lambda_2)
-  std::size_t min_points = 5;  ///< orientation: least points in the region
+  double level = 0.5;           ///< f: band edge at q_bg + f (q_0 - q_bg)
+  double mound_level = 0.25;    ///< f_m: mound outline
+  double min_contrast = 2.0;    ///< q_0 must be at least this multiple of q_bg
+  double min_drop = 0.1;        ///< columns: least fraction of the boundary displacement across the band
+  double min_strain = 1e-6;     ///< strain: least band value of gamma_max (below: round-off of a rigid motion)
+  double min_rupture = 0.1;     ///< rupture bands: least (w_max - q_bg) / (q_0 - q_bg)
+  std::size_t persistence = 3;  ///< an edge needs this many samples in a row below the level
+  double min_elongation = 1.5;  ///< orientation: least sqrt(lambda_1 / lambda_2)
+  std::size_t min_points = 5;   ///< orientation: least points in the region
 };
 
 /// One sample of a profile against height: z in D50 above the surface top.
@@ -143,16 +143,16 @@ struct ProfileSample {
 struct BandEdges {
   bool found = false;
   std::string reason;         ///< why not, when found is false
-  double peak = detail::nan;          ///< q_0: the median of q over the band (see locate_band)
+  double peak = detail::nan;  ///< q_0: the median of q over the band (see locate_band)
   double peak_z = detail::nan;
-  double background = detail::nan;    ///< q_bg
-  double level = detail::nan;         ///< q_bg + f (q_0 - q_bg)
-  double lower_z = detail::nan;       ///< the level's first crossing below the maximum (or the lowest sample)
-  double upper_z = detail::nan;       ///< the level's first crossing above the maximum (or the highest sample)
-  bool reaches_top = false;   ///< no crossing above: the band meets the top of the data
-  bool beyond_half = false;   ///< the edge lies in the upper half, where the far field is taken: the band is
-                              ///< too thick for the sample (section 3.4.3) and its thickness unreliable
-  double thickness_d50 = detail::nan; ///< max(upper_z, 0): from the surface top
+  double background = detail::nan;     ///< q_bg
+  double level = detail::nan;          ///< q_bg + f (q_0 - q_bg)
+  double lower_z = detail::nan;        ///< the level's first crossing below the maximum (or the lowest sample)
+  double upper_z = detail::nan;        ///< the level's first crossing above the maximum (or the highest sample)
+  bool reaches_top = false;            ///< no crossing above: the band meets the top of the data
+  bool beyond_half = false;            ///< the edge lies in the upper half, where the far field is taken: the band is
+                                       ///< too thick for the sample (section 3.4.3) and its thickness unreliable
+  double thickness_d50 = detail::nan;  ///< max(upper_z, 0): from the surface top
 };
 
 namespace detail {
@@ -222,8 +222,10 @@ namespace detail {
   std::vector<double> far;
   std::size_t peak = s.size();
   for (std::size_t k = 0; k < s.size(); ++k) {
-    if (s[k].z > mid) far.push_back(s[k].value);
-    else if (s[k].z >= -tol && (peak == s.size() || median3(k) > median3(peak))) peak = k;
+    if (s[k].z > mid)
+      far.push_back(s[k].value);
+    else if (s[k].z >= -tol && (peak == s.size() || median3(k) > median3(peak)))
+      peak = k;
   }
   if (peak == s.size() || far.empty()) {
     e.reason = "no samples in the lower or in the upper half of the sample";
@@ -306,10 +308,10 @@ struct ColumnBin {
 };
 
 struct ColumnBand {
-  BandEdges edges;                       ///< on the smoothed gradient g = -dv/dz (per D50)
-  double drop = detail::nan;             ///< v(surface) - v(upper edge): the boundary displacement's share in the band
-  std::vector<ColumnBin> bins;           ///< non-empty bins, upward
-  std::vector<ProfileSample> gradient;   ///< g between neighbouring bins, after the [1 2 1]/4 filter
+  BandEdges edges;                      ///< on the smoothed gradient g = -dv/dz (per D50)
+  double drop = detail::nan;            ///< v(surface) - v(upper edge): the boundary displacement's share in the band
+  std::vector<ColumnBin> bins;          ///< non-empty bins, upward
+  std::vector<ProfileSample> gradient;  ///< g between neighbouring bins, after the [1 2 1]/4 filter
   [[nodiscard]] bool found() const noexcept { return edges.found; }
   [[nodiscard]] double thickness_d50() const noexcept { return edges.thickness_d50; }
 };
@@ -402,7 +404,8 @@ struct StrainBand {
 /// inside points with rough_x0 <= x <= rough_x1 (masked points excluded), rows without such
 /// points left out, then the rule at the top of this header. The field's grid lies over the
 /// configuration `frame` describes (the start of shearing).
-[[nodiscard]] inline StrainBand strain_band(const strain::StrainField& f, const BandFrame& frame, const BandOptions& o = {}) {
+[[nodiscard]] inline StrainBand strain_band(const strain::StrainField& f, const BandFrame& frame,
+                                            const BandOptions& o = {}) {
   StrainBand out;
   const strain::Grid& g = f.grid;
   std::vector<ProfileSample> s;
@@ -430,7 +433,8 @@ struct StrainBand {
     const double band_value = out.edges.peak, far = out.edges.background;
     out.edges = {};
     out.edges.peak = band_value, out.edges.background = far;
-    out.edges.reason = "no shear: the band's gamma_max " + detail::text(band_value) + " is below " + detail::text(o.min_strain);
+    out.edges.reason =
+        "no shear: the band's gamma_max " + detail::text(band_value) + " is below " + detail::text(o.min_strain);
   }
   return out;
 }
@@ -463,7 +467,8 @@ struct StrainBand {
 }
 
 /// Labels of the 4-connected regions of `mask` (0 outside every region, 1, 2, ... inside).
-[[nodiscard]] inline std::vector<std::int32_t> label_regions(const strain::Grid& g, const std::vector<std::uint8_t>& mask) {
+[[nodiscard]] inline std::vector<std::int32_t> label_regions(const strain::Grid& g,
+                                                             const std::vector<std::uint8_t>& mask) {
   std::vector<std::int32_t> label(mask.size(), 0);
   std::vector<std::size_t> stack;
   std::int32_t next = 0;
@@ -494,20 +499,22 @@ struct Mound {
   double height_d50 = detail::nan;  ///< the highest point of the zone above the surface top
   double x = detail::nan;           ///< where that point is (length unit, reference configuration)
   double level = detail::nan;       ///< the gamma_max threshold used
-  std::size_t points = 0;   ///< grid points in the zone
-  bool reaches_top = false; ///< the zone reaches the highest inside row: the height is a lower bound
+  std::size_t points = 0;           ///< grid points in the zone
+  bool reaches_top = false;         ///< the zone reaches the highest inside row: the height is a lower bound
 };
 
 namespace detail {
 /// Inside points over the rough section with lo <= y <= hi.
-[[nodiscard]] inline bool in_window(const strain::StrainField& f, std::size_t k, double x0, double x1, double lo, double hi) {
+[[nodiscard]] inline bool in_window(const strain::StrainField& f, std::size_t k, double x0, double x1, double lo,
+                                    double hi) {
   const double x = f.grid.x_of(k), y = f.grid.y_of(k);
   return f.inside[k] && x >= x0 && x <= x1 && y >= lo && y <= hi;
 }
 /// The points of the regions of `mask` that touch the surface: hold a point less than
 /// max(dy, D50) above the surface top (the first row or two, so that one quiet row right at
 /// the asperity tops does not detach the band).
-[[nodiscard]] inline std::vector<std::uint8_t> touching_surface(const strain::StrainField& f, const std::vector<std::uint8_t>& mask,
+[[nodiscard]] inline std::vector<std::uint8_t> touching_surface(const strain::StrainField& f,
+                                                                const std::vector<std::uint8_t>& mask,
                                                                 const BandFrame& frame) {
   const strain::Grid& g = f.grid;
   const auto label = label_regions(g, mask);
@@ -544,7 +551,8 @@ namespace detail {
   std::vector<std::uint8_t> mask(f.size(), 0);
   double top_inside = std::numeric_limits<double>::lowest();
   for (std::size_t k = 0; k < f.size(); ++k) {
-    if (!detail::in_window(f, k, frame.rough_x0, frame.rough_x1, frame.surface_top, std::numeric_limits<double>::max())) continue;
+    if (!detail::in_window(f, k, frame.rough_x0, frame.rough_x1, frame.surface_top, std::numeric_limits<double>::max()))
+      continue;
     top_inside = std::max(top_inside, f.grid.y_of(k));
     mask[k] = s[k] >= m.level;
   }
@@ -578,13 +586,13 @@ namespace detail {
 struct BandAxis {
   bool found = false;
   std::string reason;
-  double theta_deg = detail::nan;            ///< the major axis, paper's frame (band_orientation.hpp)
-  double from_plus_x_deg = detail::nan;      ///< the same axis, counter-clockwise from +x
-  double elongation = detail::nan;           ///< sqrt(lambda_1 / lambda_2), infinite for a line
+  double theta_deg = detail::nan;             ///< the major axis, paper's frame (band_orientation.hpp)
+  double from_plus_x_deg = detail::nan;       ///< the same axis, counter-clockwise from +x
+  double elongation = detail::nan;            ///< sqrt(lambda_1 / lambda_2), infinite for a line
   double cx = detail::nan, cy = detail::nan;  ///< the weighted centroid (length unit)
-  double length_d50 = detail::nan;           ///< sqrt(12 lambda_1): the length of a uniform bar of that spread
-  double width_d50 = detail::nan;            ///< sqrt(12 lambda_2)
-  double level = detail::nan;                ///< the gamma_max threshold that made the region
+  double length_d50 = detail::nan;            ///< sqrt(12 lambda_1): the length of a uniform bar of that spread
+  double width_d50 = detail::nan;             ///< sqrt(12 lambda_2)
+  double level = detail::nan;                 ///< the gamma_max threshold that made the region
   std::size_t points = 0;
 };
 
@@ -645,8 +653,8 @@ struct BandAxis {
 /// The orientation of the major band S2: the principal axis of the band-level region
 /// (smoothed gamma_max >= band.edges.level) over the rough section, from the surface top to
 /// half the box height, 4-connected to the first grid row above the surface.
-[[nodiscard]] inline BandAxis s2_orientation(const strain::StrainField& f, const StrainBand& band, const BandFrame& frame,
-                                             const BandOptions& o = {}) {
+[[nodiscard]] inline BandAxis s2_orientation(const strain::StrainField& f, const StrainBand& band,
+                                             const BandFrame& frame, const BandOptions& o = {}) {
   if (!band.found()) {
     BandAxis a;
     a.reason = "no strain band: " + band.edges.reason;
@@ -674,8 +682,9 @@ struct RuptureBand {
 /// Rupture bands at one end (measure (d)): windows over the third of the rough section at
 /// `end`, half the box height, as stated at the top of this header. `band` is the field's
 /// strain profile (its level, far field and thickness).
-[[nodiscard]] inline RuptureBand rupture_orientation(const strain::StrainField& f, const StrainBand& band, const BandFrame& frame,
-                                                     SurfaceEnd end, const BandOptions& o = {}) {
+[[nodiscard]] inline RuptureBand rupture_orientation(const strain::StrainField& f, const StrainBand& band,
+                                                     const BandFrame& frame, SurfaceEnd end,
+                                                     const BandOptions& o = {}) {
   RuptureBand r;
   if (!band.found()) {
     r.band.reason = r.window.reason = "no strain band: " + band.edges.reason;
@@ -696,7 +705,8 @@ struct RuptureBand {
   // Above S2: two grid spacings above its strain thickness, one for the band's own transition
   // (its half level is crossed inside a transition a spacing wide) and one for the reach of
   // the 3 x 3 smoothing, so that the edge of S2 does not count as a band of the window.
-  const double lo = band.edges.reaches_top ? hi : frame.surface_top + band.thickness_d50() * frame.d50 + 2.0 * f.grid.dy;
+  const double lo =
+      band.edges.reaches_top ? hi : frame.surface_top + band.thickness_d50() * frame.d50 + 2.0 * f.grid.dy;
   double w_max = std::numeric_limits<double>::lowest();
   for (std::size_t k = 0; k < f.size(); ++k)
     if (detail::in_window(f, k, x0, x1, lo, hi) && std::isfinite(s[k])) w_max = std::max(w_max, s[k]);
@@ -705,7 +715,8 @@ struct RuptureBand {
     return r;
   }
   const double bg = band.edges.background;
-  if (!(w_max > bg) || w_max < o.min_contrast * std::max(bg, 0.0) || w_max - bg < o.min_rupture * (band.edges.peak - bg)) {
+  if (!(w_max > bg) || w_max < o.min_contrast * std::max(bg, 0.0) ||
+      w_max - bg < o.min_rupture * (band.edges.peak - bg)) {
     r.band.reason = "no local band above S2: the window's maximum (" + detail::text(w_max) + ") is less than " +
                     detail::text(o.min_contrast) + " times the far field (" + detail::text(bg) + ") or than " +
                     detail::text(o.min_rupture) + " of S2's excess over it";
@@ -762,7 +773,8 @@ struct RegionTheory {
 /// The theory of one region: psi_p and beta from the mean of `increment` over `region`
 /// (strain::mobilised_dilation, beta from -x), then Eqs. 3-5 to 3-10 when the inputs lie in
 /// their domain (band_orientation.hpp); otherwise `reason` says which input is out.
-[[nodiscard]] inline RegionTheory region_theory(double phi_deg, const strain::StrainField& increment, const strain::Bounds& region) {
+[[nodiscard]] inline RegionTheory region_theory(double phi_deg, const strain::StrainField& increment,
+                                                const strain::Bounds& region) {
   RegionTheory t;
   t.region = region;
   t.phi_deg = phi_deg;

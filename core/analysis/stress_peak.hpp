@@ -16,10 +16,10 @@ struct StressPeak {
 /// The first peak of `ratio` against `displacement` (increasing): the series is smoothed by a
 /// centred running mean over `window` (same units as displacement), and the peak is the first
 /// maximum of the smoothed series that is followed by a fall of at least `softening` of its
-/// value lasting at least `lasting` (three windows unless given). With no such fall (a curve that hardens to the end) it is
-/// the largest smoothed value. The window and the lasting fall keep stick-slip spikes (a grain
-/// slipping over an asperity) from being taken for the peak; stopping at the first softening
-/// keeps a later, higher swing from replacing it.
+/// value lasting at least `lasting` (three windows unless given). With no such fall (a curve that hardens to the end)
+/// it is the largest smoothed value. The window and the lasting fall keep stick-slip spikes (a grain slipping over an
+/// asperity) from being taken for the peak; stopping at the first softening keeps a later, higher swing from replacing
+/// it.
 inline StressPeak first_peak(std::span<const double> displacement, std::span<const double> ratio, double window,
                              double softening = 0.1, double lasting = -1.0) {
   if (lasting < 0.0) lasting = 3.0 * window;

@@ -49,8 +49,8 @@ class CellList {
     order_.resize(n);
     cursor_.assign(offsets_.begin(), offsets_.end() - 1);
     // Stable: within a cell, points keep their index order, so the result is deterministic.
-    for (std::size_t k = 0; k < n; ++k) order_[static_cast<std::size_t>(cursor_[static_cast<std::size_t>(cell_of_[k])]++)] =
-        static_cast<std::int32_t>(k);
+    for (std::size_t k = 0; k < n; ++k)
+      order_[static_cast<std::size_t>(cursor_[static_cast<std::size_t>(cell_of_[k])]++)] = static_cast<std::int32_t>(k);
   }
 
   [[nodiscard]] std::int32_t cell_index(double x, double y) const noexcept {
@@ -71,8 +71,12 @@ class CellList {
   [[nodiscard]] std::int32_t column_of_cell(std::int32_t c) const noexcept { return by_columns_ ? c / ny_ : c % nx_; }
   [[nodiscard]] std::int32_t row_of_cell(std::int32_t c) const noexcept { return by_columns_ ? c % ny_ : c / nx_; }
   /// Column and row of the cell holding (x, y), unclamped (may lie outside the grid).
-  [[nodiscard]] std::int32_t column(double x) const noexcept { return static_cast<std::int32_t>(std::floor((x - x0_) / cell_)); }
-  [[nodiscard]] std::int32_t row(double y) const noexcept { return static_cast<std::int32_t>(std::floor((y - y0_) / cell_)); }
+  [[nodiscard]] std::int32_t column(double x) const noexcept {
+    return static_cast<std::int32_t>(std::floor((x - x0_) / cell_));
+  }
+  [[nodiscard]] std::int32_t row(double y) const noexcept {
+    return static_cast<std::int32_t>(std::floor((y - y0_) / cell_));
+  }
 
   [[nodiscard]] std::int32_t columns() const noexcept { return nx_; }
   [[nodiscard]] std::int32_t rows() const noexcept { return ny_; }

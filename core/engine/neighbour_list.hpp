@@ -20,8 +20,7 @@ namespace interphase {
 class NeighbourList {
  public:
   /// Which springs pairs keep (they follow the contact model).
-  NeighbourList(bool keep_tangential, bool keep_rolling)
-      : keep_t_(keep_tangential), keep_r_(keep_rolling) {}
+  NeighbourList(bool keep_tangential, bool keep_rolling) : keep_t_(keep_tangential), keep_r_(keep_rolling) {}
   NeighbourList() : NeighbourList(false, false) {}
 
   /// Keeps the nonzero springs of the current list, by the stable tags of both particles
@@ -33,8 +32,12 @@ class NeighbourList {
     saved_r_.clear();
     saved_offsets_.clear();
     if (!keep_t_ && !keep_r_) return;
-    const auto active = [&](std::size_t k) { return (keep_t_ && spring_t_[k] != 0.0) || (keep_r_ && spring_r_[k] != 0.0); };
-    const auto first_tag = [&](std::size_t k) { return static_cast<std::size_t>(tag[static_cast<std::size_t>(i_[k])]); };
+    const auto active = [&](std::size_t k) {
+      return (keep_t_ && spring_t_[k] != 0.0) || (keep_r_ && spring_r_[k] != 0.0);
+    };
+    const auto first_tag = [&](std::size_t k) {
+      return static_cast<std::size_t>(tag[static_cast<std::size_t>(i_[k])]);
+    };
     // Counted first, then filled: each array allocated once, to its size.
     const std::size_t tags = tag.size();
     saved_offsets_.assign(tags + 1, 0);

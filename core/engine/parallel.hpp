@@ -29,7 +29,9 @@ inline constexpr std::size_t share_alignment = 16;
 [[nodiscard]] inline IndexRange thread_share(std::size_t n) noexcept {
   const auto t = static_cast<std::size_t>(omp_get_thread_num());
   const auto threads = static_cast<std::size_t>(omp_get_num_threads());
-  const auto cut = [&](std::size_t u) { return u == threads ? n : n * u / threads / share_alignment * share_alignment; };
+  const auto cut = [&](std::size_t u) {
+    return u == threads ? n : n * u / threads / share_alignment * share_alignment;
+  };
   return {cut(t), cut(t + 1)};
 }
 

@@ -17,10 +17,10 @@ namespace interphase {
 
 /// Field tags. Each names its value type and a column name for output.
 namespace field {
-#define INTERPHASE_FIELD(Tag, Type, Name)              \
-  struct Tag {                                         \
-    using type = Type;                                 \
-    static constexpr std::string_view name = Name;     \
+#define INTERPHASE_FIELD(Tag, Type, Name)          \
+  struct Tag {                                     \
+    using type = Type;                             \
+    static constexpr std::string_view name = Name; \
   }
 INTERPHASE_FIELD(X, double, "x");
 INTERPHASE_FIELD(Y, double, "y");
@@ -55,8 +55,7 @@ struct append_fields<FieldList<Fields...>, More...> {
 
 /// `FieldList<A..., B...>`; appends nothing when `enabled` is false.
 template <bool enabled, class List, class... More>
-using append_fields_if =
-    std::conditional_t<enabled, typename detail::append_fields<List, More...>::type, List>;
+using append_fields_if = std::conditional_t<enabled, typename detail::append_fields<List, More...>::type, List>;
 
 template <class List>
 class ParticleStore;
@@ -98,9 +97,7 @@ class ParticleStore<FieldList<Fields...>> {
   }
 
   /// Reorders every field so that new index k holds old index order[k].
-  void permute(std::span<const std::int32_t> order) {
-    (permute_one<Fields>(order), ...);
-  }
+  void permute(std::span<const std::int32_t> order) { (permute_one<Fields>(order), ...); }
 
   /// Writes or reads every field (see state_archive.hpp); the field names must match.
   template <class Archive>

@@ -43,7 +43,8 @@ concept PrecisionPolicy = requires {
   typename P::kernel_real;
   { P::float_state } -> std::convertible_to<bool>;
   { P::name } -> std::convertible_to<std::string_view>;
-} && std::floating_point<typename P::kernel_real>;
+}
+&&std::floating_point<typename P::kernel_real>;
 
 /// A state value as the policy keeps it.
 template <PrecisionPolicy P>

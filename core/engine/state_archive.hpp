@@ -37,16 +37,14 @@ class StateWriter {
   static constexpr bool reading = false;
 
   template <class T>
-    requires std::is_trivially_copyable_v<T>
-  void operator()(const T& v) {
-    raw(&v, sizeof v);
-  }
+  requires std::is_trivially_copyable_v<T>
+  void operator()(const T& v) { raw(&v, sizeof v); }
   void operator()(const std::string& s) {
     operator()(static_cast<std::uint64_t>(s.size()));
     raw(s.data(), s.size());
   }
   template <detail::Sequence C>
-    requires std::is_trivially_copyable_v<typename C::value_type>
+  requires std::is_trivially_copyable_v<typename C::value_type>
   void operator()(const C& c) {
     operator()(static_cast<std::uint64_t>(c.size()));
     raw(c.data(), c.size() * sizeof(typename C::value_type));
@@ -71,16 +69,14 @@ class StateReader {
   explicit StateReader(std::string_view bytes) : bytes_(bytes) {}
 
   template <class T>
-    requires std::is_trivially_copyable_v<T>
-  void operator()(T& v) {
-    raw(&v, sizeof v);
-  }
+  requires std::is_trivially_copyable_v<T>
+  void operator()(T& v) { raw(&v, sizeof v); }
   void operator()(std::string& s) {
     s.resize(length(1));
     raw(s.data(), s.size());
   }
   template <detail::Sequence C>
-    requires std::is_trivially_copyable_v<typename C::value_type>
+  requires std::is_trivially_copyable_v<typename C::value_type>
   void operator()(C& c) {
     c.resize(length(sizeof(typename C::value_type)));
     raw(c.data(), c.size() * sizeof(typename C::value_type));
@@ -89,7 +85,8 @@ class StateReader {
     std::string label, found;
     operator()(label);
     operator()(found);
-    if (label != what) throw StateError("checkpoint: expected section '" + std::string(what) + "', found '" + label + "'");
+    if (label != what)
+      throw StateError("checkpoint: expected section '" + std::string(what) + "', found '" + label + "'");
     if (found != value)
       throw StateError("checkpoint: " + std::string(what) + " is '" + found + "' in the checkpoint but '" + value +
                        "' here");
@@ -102,7 +99,8 @@ class StateReader {
   std::size_t length(std::size_t element_size) {
     std::uint64_t n = 0;
     operator()(n);
-    if (element_size > 0 && n > (bytes_.size() - at_) / element_size) throw StateError("checkpoint: truncated or corrupt");
+    if (element_size > 0 && n > (bytes_.size() - at_) / element_size)
+      throw StateError("checkpoint: truncated or corrupt");
     return static_cast<std::size_t>(n);
   }
   void raw(void* p, std::size_t n) {

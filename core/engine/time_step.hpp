@@ -70,7 +70,8 @@ inline ModeSteps contact_mode_steps(double k_n, double k_t, double k_r, const Co
   ModeSteps s;
   s.normal = detail::damped_critical_step(k_n, c.normal, i.inv_mass + j.inv_mass);
   s.tangential = detail::damped_critical_step(
-      k_t, c.tangential, i.inv_mass + j.inv_mass + i.lever * i.lever * i.inv_inertia + j.lever * j.lever * j.inv_inertia);
+      k_t, c.tangential,
+      i.inv_mass + j.inv_mass + i.lever * i.lever * i.inv_inertia + j.lever * j.lever * j.inv_inertia);
   s.rolling = detail::damped_critical_step(k_r, c.rolling, i.inv_inertia + j.inv_inertia);
   return s;
 }

@@ -11,9 +11,9 @@ namespace interphase {
 
 struct Wall {
   std::string name;
-  std::vector<double> x, y;                 ///< current points, m
-  std::vector<std::int32_t> segment_material;  ///< one material index per segment
-  double vx = 0.0, vy = 0.0;                ///< prescribed velocity, m/s
+  std::vector<double> x, y;                           ///< current points, m
+  std::vector<std::int32_t> segment_material;         ///< one material index per segment
+  double vx = 0.0, vy = 0.0;                          ///< prescribed velocity, m/s
   double displacement_x = 0.0, displacement_y = 0.0;  ///< total translation since creation, m
 
   // Received in the last step (sum of all its contacts), N and N m; the torque is about the
@@ -56,7 +56,8 @@ struct Wall {
     a(x);
     a(y);
     a(segment_material);
-    for (double* v : {&vx, &vy, &displacement_x, &displacement_y, &fx, &fy, &torque, &elastic_normal_force, &normal_stiffness})
+    for (double* v :
+         {&vx, &vy, &displacement_x, &displacement_y, &fx, &fy, &torque, &elastic_normal_force, &normal_stiffness})
       a(*v);
     a(segment_fx);
     a(segment_fy);

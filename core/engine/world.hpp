@@ -27,10 +27,10 @@
 #include "aligned_vector.hpp"
 #include "cell_list.hpp"
 #include "neighbour_list.hpp"
+#include "parallel.hpp"
 #include "parallel/load_balance.hpp"
 #include "parallel/team_sync.hpp"
 #include "parallel/thread_scratch.hpp"
-#include "parallel.hpp"
 #include "particle_store.hpp"
 #include "precision.hpp"
 #include "state_archive.hpp"
@@ -64,8 +64,8 @@ class World {
   // ---- set-up ------------------------------------------------------------------------------
 
   /// Adds a particle; returns its tag (its index until the first reordering).
-  std::int32_t add_particle(std::int64_t id, double x, double y, double radius, std::int32_t material,
-                            double vx = 0.0, double vy = 0.0, double omega = 0.0) {
+  std::int32_t add_particle(std::int64_t id, double x, double y, double radius, std::int32_t material, double vx = 0.0,
+                            double vy = 0.0, double omega = 0.0) {
     if (!(radius > 0.0)) throw std::invalid_argument("World::add_particle: radius must be positive");
     if (material < 0 || static_cast<std::size_t>(material) >= materials_.size())
       throw std::invalid_argument("World::add_particle: unknown material");
@@ -262,20 +262,22 @@ class World {
   /// inside a rebuild the buffers that carry the springs across it, which the rebuild frees
   /// when it is done, as it does its cell list).
   [[nodiscard]] std::size_t footprint_bytes() const noexcept {
-    std::size_t b = bytes() + neighbours_.scratch_bytes() +
-                    capacity_bytes(wall_candidate_particles_) + capacity_bytes(wall_candidate_offsets_) +
-                    capacity_bytes(wall_candidates_) + capacity_bytes(wall_contacts_) +
-                    capacity_bytes(previous_wall_contacts_) + capacity_bytes(claimed_);
+    std::size_t b = bytes() + neighbours_.scratch_bytes() + capacity_bytes(wall_candidate_particles_) +
+                    capacity_bytes(wall_candidate_offsets_) + capacity_bytes(wall_candidates_) +
+                    capacity_bytes(wall_contacts_) + capacity_bytes(previous_wall_contacts_) + capacity_bytes(claimed_);
     for (const auto& s : wall_scratch_) {
       b += capacity_bytes(s.found);
-      for (const WallStep& w : s.steps) b += capacity_bytes(w.contacts) + capacity_bytes(w.forces) + capacity_bytes(w.claimed);
+      for (const WallStep& w : s.steps)
+        b += capacity_bytes(w.contacts) + capacity_bytes(w.forces) + capacity_bytes(w.claimed);
     }
     return b;
   }
 
   /// The largest footprint_bytes() yet: the most a rebuild held (its list built, with the
   /// springs carried across it, each thread's new pairs and the cells), or the state after.
-  [[nodiscard]] std::size_t peak_footprint_bytes() const noexcept { return std::max(peak_footprint_, footprint_bytes()); }
+  [[nodiscard]] std::size_t peak_footprint_bytes() const noexcept {
+    return std::max(peak_footprint_, footprint_bytes());
+  }
 
   /// The energies of the current state (what the energy audit reads every hundred steps). The
   /// sums go over fixed blocks of particles and of pairs, on every thread, each block's from
@@ -351,8 +353,11 @@ class World {
 
   /// The particles' masses and moments of inertia, from their radii and materials.
   [[nodiscard]] ParticleMasses particle_masses() const noexcept {
-    return {store_.template data<field::Radius>(), store_.template data<field::Material>(), mass_coefficients_.data(),
-            cubic_weight(mass_model_), inertia_factor(mass_model_),
+    return {store_.template data<field::Radius>(),
+            store_.template data<field::Material>(),
+            mass_coefficients_.data(),
+            cubic_weight(mass_model_),
+            inertia_factor(mass_model_),
             uniform_material_ >= 0 ? mass_coefficients_[static_cast<std::size_t>(uniform_material_)] : 0.0};
   }
 
@@ -420,7 +425,8 @@ class World {
   };
   [[nodiscard]] KickArrays kick_arrays() noexcept;
   template <class Masses>
-  INTERPHASE_ALWAYS_INLINE static void kick(const KickArrays& a, const Masses& masses, std::size_t k, double h) noexcept;
+  INTERPHASE_ALWAYS_INLINE static void kick(const KickArrays& a, const Masses& masses, std::size_t k,
+                                            double h) noexcept;
   template <class Masses>
   INTERPHASE_ALWAYS_INLINE void kick(IndexRange share, const Masses& masses, double h);
   template <bool RestartForces, class Masses>
@@ -470,10 +476,13 @@ class World {
   static constexpr std::size_t pair_block = 256;
   ForcePass force_pass();
   [[nodiscard]] std::size_t pair_blocks_begin(const ForcePass& f, std::size_t a) const noexcept;
-  INTERPHASE_ALWAYS_INLINE void add_pair_forces(const ForcePass& f, IndexRange mine, std::size_t begin, std::size_t end);
+  INTERPHASE_ALWAYS_INLINE void add_pair_forces(const ForcePass& f, IndexRange mine, std::size_t begin,
+                                                std::size_t end);
   INTERPHASE_ALWAYS_INLINE void sum_forces(IndexRange share, const ParticleMasses& masses, int scratches);
-  INTERPHASE_ALWAYS_INLINE void sum_forces_of(std::size_t a, const ParticleMasses& masses, WallForceCursor& wall_forces);
-  INTERPHASE_ALWAYS_INLINE static void add_wall_force(const ParticleWallForce& f, double& fx, double& fy, double& torque) noexcept;
+  INTERPHASE_ALWAYS_INLINE void sum_forces_of(std::size_t a, const ParticleMasses& masses,
+                                              WallForceCursor& wall_forces);
+  INTERPHASE_ALWAYS_INLINE static void add_wall_force(const ParticleWallForce& f, double& fx, double& fy,
+                                                      double& torque) noexcept;
   void finish_scattered_forces(IndexRange mine, std::span<const ParticleWallForce> walls);
 
   // ---- the parallel regions (parallel/forks.hpp) and what each thread does in them
@@ -484,8 +493,9 @@ class World {
   void complete_step(bool stale);
   template <class BeforeWallsMove>
   RegionEnd run_between_rebuilds(std::int64_t steps, double growth, BeforeWallsMove& before_walls_move);
-  INTERPHASE_ALWAYS_INLINE std::size_t pair_phase(const ForcePass& f, int thread, IndexRange pair_share, WallPhase phase = {},
-                                                  bool scatter = false, double* turn_waited = nullptr);
+  INTERPHASE_ALWAYS_INLINE std::size_t pair_phase(const ForcePass& f, int thread, IndexRange pair_share,
+                                                  WallPhase phase = {}, bool scatter = false,
+                                                  double* turn_waited = nullptr);
   INTERPHASE_ALWAYS_INLINE void sum_phase(const ForcePass& f, int thread, double half_kick);
   WallStep& wall_contacts_of(int thread, IndexRange share, WallPhase phase);
   SpringSource springs_of(std::size_t k, int thread, WallPhase phase) noexcept;
@@ -519,9 +529,9 @@ class World {
   std::vector<std::int32_t> wall_candidate_offsets_;
   std::vector<std::array<std::int32_t, 2>> wall_candidates_;
   std::vector<WallContact> wall_contacts_, previous_wall_contacts_;
-  std::vector<char> claimed_;                    ///< previous contacts whose springs were taken
-  std::vector<WallScratch> wall_scratch_;        ///< one per thread
-  TeamSync wall_turns_;                          ///< run()'s region: the threads' turns at the walls' sums
+  std::vector<char> claimed_;              ///< previous contacts whose springs were taken
+  std::vector<WallScratch> wall_scratch_;  ///< one per thread
+  TeamSync wall_turns_;                    ///< run()'s region: the threads' turns at the walls' sums
   std::vector<std::array<double, 2>> centroids_;
   std::array<double, 2> gravity_{0.0, 0.0};
   double dt_ = 1e-6;
@@ -548,11 +558,11 @@ class World {
 }  // namespace interphase
 
 // The rooms of World, one concern each (docs/developer/architecture.md).
+#include "parallel/forks.hpp"
+#include "parallel/phases.hpp"
 #include "world/checkpoint.hpp"
 #include "world/diagnostics.hpp"
+#include "world/forces.hpp"
 #include "world/integration.hpp"
 #include "world/neighbour_rebuild.hpp"
 #include "world/wall_contacts.hpp"
-#include "world/forces.hpp"
-#include "parallel/phases.hpp"
-#include "parallel/forks.hpp"

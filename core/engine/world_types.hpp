@@ -40,7 +40,7 @@ struct EnergyReport {
 /// A contact of a particle with one feature of a wall, with its springs. Kept from step to
 /// step; a contact that moves onto the neighbouring feature of the same wall keeps its springs.
 struct WallContact {
-  std::int32_t tag = 0;      ///< particle tag
+  std::int32_t tag = 0;  ///< particle tag
   std::int32_t wall = 0;
   std::int32_t feature = 0;  ///< see segment_contact.hpp
   double spring_t = 0.0;

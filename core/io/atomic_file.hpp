@@ -2,11 +2,11 @@
 // renamed over it on commit, so an interrupted or failed run never leaves half a file.
 #pragma once
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <system_error>
-#include <unistd.h>
 
 #include "../error.hpp"
 
@@ -15,8 +15,7 @@ namespace interphase::io {
 class AtomicFile {
  public:
   explicit AtomicFile(std::filesystem::path target)
-      : target_(std::move(target)),
-        temporary_(target_.string() + ".tmp-" + std::to_string(::getpid())) {
+      : target_(std::move(target)), temporary_(target_.string() + ".tmp-" + std::to_string(::getpid())) {
     out_.open(temporary_, std::ios::binary | std::ios::trunc);
     if (!out_) throw std::runtime_error("cannot write " + temporary_.string());
   }

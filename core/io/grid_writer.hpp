@@ -67,7 +67,8 @@ inline void stream_grid_csv(std::ostream& out, const strain::StrainField& f) {
     append_number(t, f.grid.y_of(k));
     t += ',';
     append_number(t, f.owner_id(k));
-    for (const double v : {f.ux[k], f.uy[k], p.exx, p.eyy, p.exy, p.gamma_max, p.e_vol, p.e1, p.e2, p.theta1_deg, f.owner[k].ratio}) {
+    for (const double v :
+         {f.ux[k], f.uy[k], p.exx, p.eyy, p.exy, p.gamma_max, p.e_vol, p.e1, p.e2, p.theta1_deg, f.owner[k].ratio}) {
       t += ',';
       append_number(t, v);
     }
@@ -112,8 +113,8 @@ inline void stream_grid_vti(std::ostream& out, const strain::StrainField& f) {
   numbers({g.dx, g.dy, g.dx});
   t += "\">\n    <Piece Extent=\"" + extent + "\">\n      <PointData Scalars=\"gamma_max\" Vectors=\"displacement\">\n";
   const auto array = [&](std::string_view type, std::string_view name, int components, auto&& value) {
-    t += "        <DataArray type=\"" + std::string(type) + "\" Name=\"" + std::string(name) + "\" NumberOfComponents=\"" +
-         std::to_string(components) + "\" format=\"ascii\">\n";
+    t += "        <DataArray type=\"" + std::string(type) + "\" Name=\"" + std::string(name) +
+         "\" NumberOfComponents=\"" + std::to_string(components) + "\" format=\"ascii\">\n";
     for (std::size_t k = 0; k < f.size(); ++k) {
       value(k);
       t += (k + 1) % 8 == 0 || k + 1 == f.size() ? '\n' : ' ';

@@ -19,8 +19,8 @@
 #include <string>
 #include <string_view>
 #include <system_error>
-#include <unordered_set>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include "../error.hpp"
@@ -56,7 +56,8 @@ namespace detail {
   return out;
 }
 
-[[noreturn]] inline void fail(const std::string& file, std::size_t line, std::string_view column, std::string_view reason) {
+[[noreturn]] inline void fail(const std::string& file, std::size_t line, std::string_view column,
+                              std::string_view reason) {
   std::string msg = file;
   if (line > 0) msg += ":" + std::to_string(line);
   msg += ": ";
@@ -169,7 +170,8 @@ struct Row {
 /// when that column is used.
 class Columns {
  public:
-  Columns(const std::vector<std::string_view>& names, const std::string& file, std::size_t line) : file_(file), line_(line) {
+  Columns(const std::vector<std::string_view>& names, const std::string& file, std::size_t line)
+      : file_(file), line_(line) {
     for (std::size_t f = 0; f < names.size(); ++f) {
       if (!at_.emplace(std::string(names[f]), f).second) twice_.emplace(names[f]);
       if (!list_.empty()) list_ += ' ';
@@ -220,8 +222,9 @@ inline void check_unique_ids(const SnapshotFile& s) {
   for (std::size_t k = 0; k < s.snapshot.size(); ++k) {
     const auto [it, fresh] = first.emplace(s.snapshot.id[k], k);
     if (!fresh)
-      fail(s.file, s.line[k], "id", "duplicate id " + std::to_string(s.snapshot.id[k]) + " (first on line " +
-                                        std::to_string(s.line[it->second]) + ")");
+      fail(s.file, s.line[k], "id",
+           "duplicate id " + std::to_string(s.snapshot.id[k]) + " (first on line " +
+               std::to_string(s.line[it->second]) + ")");
   }
 }
 
@@ -260,16 +263,21 @@ inline void check_unique_ids(const SnapshotFile& s) {
   constexpr std::array<std::string_view, 5> names{"id", "x", "y", "radius", "rotation"};
   for (std::size_t k = 0; k < names.size(); ++k) {
     const auto f = columns.find(names[k]);
-    if (!f) detail::fail(out.file, lines.number(), names[k], "missing from the header (required columns: id,x,y,radius,rotation)");
-    if (k < required.size()) *required[k] = *f;
-    else c.rotation = f;
+    if (!f)
+      detail::fail(out.file, lines.number(), names[k],
+                   "missing from the header (required columns: id,x,y,radius,rotation)");
+    if (k < required.size())
+      *required[k] = *f;
+    else
+      c.rotation = f;
   }
   c.vx = columns.find("vx"), c.vy = columns.find("vy"), c.omega = columns.find("omega");
   while (lines.next_nonblank(line)) {
     detail::split(line, ',', fields);
     if (fields.size() != width)
-      detail::fail(out.file, lines.number(), "",
-                   "expected " + std::to_string(width) + " fields as in the header, got " + std::to_string(fields.size()));
+      detail::fail(
+          out.file, lines.number(), "",
+          "expected " + std::to_string(width) + " fields as in the header, got " + std::to_string(fields.size()));
     detail::append_particle(out, {out.file, lines.number(), fields}, c);
   }
   detail::check_unique_ids(out);
@@ -283,7 +291,8 @@ inline void check_unique_ids(const SnapshotFile& s) {
 /// xsu/ysu or xs/ys (scaled by the orthogonal box); the radius from `radius` or half of
 /// `diameter`; the rotation from options.rotation_column; vx, vy, omegaz when present.
 /// Lengths are taken in the dump's own units.
-[[nodiscard]] inline SnapshotFile parse_lammps_dump(std::string_view text, std::string file, const LammpsOptions& options = {}) {
+[[nodiscard]] inline SnapshotFile parse_lammps_dump(std::string_view text, std::string file,
+                                                    const LammpsOptions& options = {}) {
   SnapshotFile out;
   out.file = std::move(file);
   out.format = "lammps";
@@ -291,19 +300,23 @@ inline void check_unique_ids(const SnapshotFile& s) {
   std::string_view line;
   std::vector<std::string_view> fields;
   const auto expect_value_line = [&](std::string_view item) {
-    if (!lines.next_nonblank(line)) detail::fail(out.file, lines.number(), "", "end of file after ITEM: " + std::string(item));
+    if (!lines.next_nonblank(line))
+      detail::fail(out.file, lines.number(), "", "end of file after ITEM: " + std::string(item));
     return detail::trim(line);
   };
   const auto integer_after = [&](std::string_view item, std::int64_t& v) {
     const std::string_view s = expect_value_line(item);
-    if (!detail::parse(s, v)) detail::fail(out.file, lines.number(), "", "ITEM: " + std::string(item) + ": expected an integer, got " + detail::quoted(s));
+    if (!detail::parse(s, v))
+      detail::fail(out.file, lines.number(), "",
+                   "ITEM: " + std::string(item) + ": expected an integer, got " + detail::quoted(s));
   };
   bool found = false;
   std::vector<std::int64_t> seen_steps;
   while (lines.next_nonblank(line)) {
     const std::string_view item = detail::trim(line);
     if (!item.starts_with("ITEM:"))
-      detail::fail(out.file, lines.number(), "", "expected an ITEM: line (ITEM: TIMESTEP begins a frame), got " + detail::quoted(item));
+      detail::fail(out.file, lines.number(), "",
+                   "expected an ITEM: line (ITEM: TIMESTEP begins a frame), got " + detail::quoted(item));
     const std::string_view what = detail::trim(item.substr(5));
     if (what == "UNITS") {
       (void)expect_value_line(what);
@@ -315,11 +328,13 @@ inline void check_unique_ids(const SnapshotFile& s) {
         detail::fail(out.file, lines.number(), "", "ITEM: TIME: expected a finite number, got " + detail::quoted(s));
       continue;
     }
-    if (what != "TIMESTEP") detail::fail(out.file, lines.number(), "", "expected ITEM: TIMESTEP, got " + detail::quoted(item));
+    if (what != "TIMESTEP")
+      detail::fail(out.file, lines.number(), "", "expected ITEM: TIMESTEP, got " + detail::quoted(item));
     if (found) {
       if (!options.timestep)
-        detail::fail(out.file, lines.number(), "",
-                     "a second frame begins here; a snapshot file must hold one frame (split the dump, or choose a timestep)");
+        detail::fail(
+            out.file, lines.number(), "",
+            "a second frame begins here; a snapshot file must hold one frame (split the dump, or choose a timestep)");
       break;
     }
     std::int64_t step = 0, atoms = 0;
@@ -332,14 +347,17 @@ inline void check_unique_ids(const SnapshotFile& s) {
     };
     header("NUMBER OF ATOMS");
     integer_after("NUMBER OF ATOMS", atoms);
-    if (atoms < 0) detail::fail(out.file, lines.number(), "", "ITEM: NUMBER OF ATOMS: must not be negative, got " + std::to_string(atoms));
+    if (atoms < 0)
+      detail::fail(out.file, lines.number(), "",
+                   "ITEM: NUMBER OF ATOMS: must not be negative, got " + std::to_string(atoms));
     const bool triclinic = header("BOX BOUNDS").find("xy") != std::string_view::npos;
     std::array<std::array<double, 2>, 3> box{};
     for (auto& axis : box) {
       detail::split(expect_value_line("BOX BOUNDS"), ' ', fields);
       if (fields.size() != (triclinic ? 3u : 2u))
-        detail::fail(out.file, lines.number(), "", "ITEM: BOX BOUNDS: expected " + std::string(triclinic ? "3" : "2") +
-                                                        " numbers, got " + std::to_string(fields.size()));
+        detail::fail(out.file, lines.number(), "",
+                     "ITEM: BOX BOUNDS: expected " + std::string(triclinic ? "3" : "2") + " numbers, got " +
+                         std::to_string(fields.size()));
       const detail::Row row{out.file, lines.number(), fields};
       axis = {row.number(0, "box lo"), row.number(1, "box hi")};
     }
@@ -357,7 +375,8 @@ inline void check_unique_ids(const SnapshotFile& s) {
     found = true;
     out.snapshot.step = step;
     const auto missing = [&](std::string_view column, const std::string& hint) {
-      detail::fail(out.file, atoms_line_no, column, "missing from ITEM: ATOMS (columns: " + columns.list() + ")" + hint);
+      detail::fail(out.file, atoms_line_no, column,
+                   "missing from ITEM: ATOMS (columns: " + columns.list() + ")" + hint);
     };
     detail::ParticleFields c{};
     const auto id = columns.find("id");
@@ -367,14 +386,19 @@ inline void check_unique_ids(const SnapshotFile& s) {
       std::string_view x, y;
       bool scaled;
     };
-    constexpr std::array<PositionColumns, 4> positions{{{"xu", "yu", false}, {"x", "y", false}, {"xsu", "ysu", true}, {"xs", "ys", true}}};
-    const auto position = std::find_if(positions.begin(), positions.end(),
-                                       [&](const PositionColumns& p) { return columns.find(p.x) && columns.find(p.y); });
-    if (position == positions.end()) missing(columns.find("x") ? "y" : "x", " (positions: xu yu, x y, xsu ysu or xs ys)");
+    constexpr std::array<PositionColumns, 4> positions{
+        {{"xu", "yu", false}, {"x", "y", false}, {"xsu", "ysu", true}, {"xs", "ys", true}}};
+    const auto position = std::find_if(positions.begin(), positions.end(), [&](const PositionColumns& p) {
+      return columns.find(p.x) && columns.find(p.y);
+    });
+    if (position == positions.end())
+      missing(columns.find("x") ? "y" : "x", " (positions: xu yu, x y, xsu ysu or xs ys)");
     c.x = *columns.find(position->x), c.y = *columns.find(position->y);
     c.x_name = position->x, c.y_name = position->y;
     const bool scaled = position->scaled;
-    if (scaled && triclinic) detail::fail(out.file, atoms_line_no, c.x_name, "scaled positions in a triclinic box are not supported; dump x y");
+    if (scaled && triclinic)
+      detail::fail(out.file, atoms_line_no, c.x_name,
+                   "scaled positions in a triclinic box are not supported; dump x y");
     if (const auto r = columns.find("radius")) {
       c.radius = *r;
     } else if (const auto d = columns.find("diameter")) {
@@ -386,18 +410,21 @@ inline void check_unique_ids(const SnapshotFile& s) {
       c.rotation = columns.find(options.rotation_column);
       c.rotation_name = options.rotation_column;
       if (!c.rotation)
-        missing(options.rotation_column,
-                "; name the accumulated-rotation column (--rotation-column NAME), or take rotations as zero with \"none\"");
+        missing(
+            options.rotation_column,
+            "; name the accumulated-rotation column (--rotation-column NAME), or take rotations as zero with \"none\"");
     }
     c.vx = columns.find("vx"), c.vy = columns.find("vy"), c.omega = columns.find("omegaz");
     for (std::int64_t a = 0; a < atoms; ++a) {
       if (!lines.next_nonblank(line))
-        detail::fail(out.file, lines.number(), "", "end of file after " + std::to_string(a) + " of the " + std::to_string(atoms) +
-                                                       " atoms of ITEM: NUMBER OF ATOMS");
+        detail::fail(out.file, lines.number(), "",
+                     "end of file after " + std::to_string(a) + " of the " + std::to_string(atoms) +
+                         " atoms of ITEM: NUMBER OF ATOMS");
       detail::split(line, ' ', fields);
       if (fields.size() != width)
-        detail::fail(out.file, lines.number(), "", "expected " + std::to_string(width) + " fields as in ITEM: ATOMS (line " +
-                                                       std::to_string(atoms_line_no) + "), got " + std::to_string(fields.size()));
+        detail::fail(out.file, lines.number(), "",
+                     "expected " + std::to_string(width) + " fields as in ITEM: ATOMS (line " +
+                         std::to_string(atoms_line_no) + "), got " + std::to_string(fields.size()));
       detail::append_particle(out, {out.file, lines.number(), fields}, c);
     }
     if (scaled) {
@@ -406,13 +433,15 @@ inline void check_unique_ids(const SnapshotFile& s) {
     }
   }
   if (!found) {
-    if (seen_steps.empty()) detail::fail(out.file, std::max<std::size_t>(lines.number(), 1), "", "no frame (ITEM: TIMESTEP) in the file");
+    if (seen_steps.empty())
+      detail::fail(out.file, std::max<std::size_t>(lines.number(), 1), "", "no frame (ITEM: TIMESTEP) in the file");
     std::string list;
     for (const auto s : seen_steps) {
       if (!list.empty()) list += ", ";
       list += std::to_string(s);
     }
-    detail::fail(out.file, 0, "", "no frame with timestep " + std::to_string(*options.timestep) + " (timesteps: " + list + ")");
+    detail::fail(out.file, 0, "",
+                 "no frame with timestep " + std::to_string(*options.timestep) + " (timesteps: " + list + ")");
   }
   detail::check_unique_ids(out);
   return out;
@@ -442,7 +471,8 @@ inline void check_unique_ids(const SnapshotFile& s) {
   for (std::size_t k = 0; k < ref.snapshot.size(); ++k) {
     const auto it = where.find(ref.snapshot.id[k]);
     if (it == where.end())
-      detail::fail(ref.file, ref.line[k], "id", "particle " + std::to_string(ref.snapshot.id[k]) + " is missing from " + cur.file);
+      detail::fail(ref.file, ref.line[k], "id",
+                   "particle " + std::to_string(ref.snapshot.id[k]) + " is missing from " + cur.file);
     const std::size_t j = it->second;
     out.id.push_back(c.id[j]);
     out.x.push_back(c.x[j]);

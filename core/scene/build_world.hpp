@@ -21,16 +21,19 @@ enum class ModelBundle { full, no_rolling, frictionless };
 /// rolling. No friction at all: Hertz alone (no rotation is stored or integrated).
 inline ModelBundle choose_bundle(const SceneSpec& spec) {
   if (spec.model.rolling == RollingModel::epsd) return ModelBundle::full;
-  const bool friction = std::any_of(spec.friction.begin(), spec.friction.end(),
-                                    [](const FrictionSpec& f) { return f.sliding > 0.0; });
+  const bool friction =
+      std::any_of(spec.friction.begin(), spec.friction.end(), [](const FrictionSpec& f) { return f.sliding > 0.0; });
   return friction ? ModelBundle::no_rolling : ModelBundle::frictionless;
 }
 
 inline std::string bundle_name(ModelBundle b) {
   switch (b) {
-    case ModelBundle::full: return FullModel::describe();
-    case ModelBundle::no_rolling: return NoRollingModel::describe();
-    case ModelBundle::frictionless: return FrictionlessModel::describe();
+    case ModelBundle::full:
+      return FullModel::describe();
+    case ModelBundle::no_rolling:
+      return NoRollingModel::describe();
+    case ModelBundle::frictionless:
+      return FrictionlessModel::describe();
   }
   return "?";
 }
@@ -50,7 +53,8 @@ World<Model> build_world(const SceneSpec& spec) {
   for (const auto& m : spec.materials) materials.push_back({m.density, m.shear_modulus, m.poisson});
   PairTable table(materials.size());
   for (std::size_t a = 0; a < materials.size(); ++a)
-    for (std::size_t b = a; b < materials.size(); ++b) table.set(a, b, make_pair_params(materials[a], materials[b], 0.0, 0.0));
+    for (std::size_t b = a; b < materials.size(); ++b)
+      table.set(a, b, make_pair_params(materials[a], materials[b], 0.0, 0.0));
   for (const auto& f : spec.friction)
     table.set(f.material_a, f.material_b,
               make_pair_params(materials[f.material_a], materials[f.material_b], f.sliding, f.rolling));

@@ -28,12 +28,12 @@ namespace interphase::scene {
 struct ShearState {
   std::int64_t step = 0;
   double time = 0.0;
-  double shear_displacement = 0.0;  ///< m
-  double normal_stress = 0.0;       ///< on the top wall, Pa
+  double shear_displacement = 0.0;     ///< m
+  double normal_stress = 0.0;          ///< on the top wall, Pa
   double surface_normal_stress = 0.0;  ///< on the rough section, Pa
-  double shear_stress = 0.0;        ///< on the rough section, Pa
-  double stress_ratio = 0.0;        ///< shear over normal force summed on the asperities
-  double dilation = 0.0;            ///< rise of the top wall since shearing began, m
+  double shear_stress = 0.0;           ///< on the rough section, Pa
+  double stress_ratio = 0.0;           ///< shear over normal force summed on the asperities
+  double dilation = 0.0;               ///< rise of the top wall since shearing began, m
   double top_wall_y = 0.0;
   double kinetic_energy = 0.0;
   double unbalanced_force_ratio = 0.0;
@@ -41,10 +41,10 @@ struct ShearState {
   double inertial_number = 0.0;
 };
 
-/// What preparation reached, for the summary and the README.
+/// What preparation reached, for summary.json.
 struct PreparationReport {
   std::int64_t expansion_steps = 0, consolidation_steps = 0;
-  double porosity = 0.0;  ///< of the box below the top wall, above the surface
+  double porosity = 0.0;         ///< of the box below the top wall, above the surface
   double radius_fraction = 0.0;  ///< final radii over the requested ones
   double normal_stress = 0.0;
   double unbalanced_force_ratio = 0.0;
@@ -95,7 +95,8 @@ class InterfaceShearTest {
   /// porosity reached is reported.
   template <class Progress>
   void prepare(Progress&& progress) {
-    set_friction(spec_.friction_preparation, spec_.friction_preparation, spec_.friction_preparation, spec_.friction_preparation);
+    set_friction(spec_.friction_preparation, spec_.friction_preparation, spec_.friction_preparation,
+                 spec_.friction_preparation);
     choose_time_step();
     world_.initialise();
     double fraction = spec_.initial_radius_fraction;
@@ -244,7 +245,9 @@ class InterfaceShearTest {
   [[nodiscard]] double shear_displacement() const {
     return cursor_.started ? cursor_.start_x - world_.walls()[lower_wall].displacement_x : 0.0;
   }
-  [[nodiscard]] bool finished() const { return cursor_.started && shear_displacement() >= spec_.shear_displacement - 1e-15; }
+  [[nodiscard]] bool finished() const {
+    return cursor_.started && shear_displacement() >= spec_.shear_displacement - 1e-15;
+  }
 
   /// The test's whole state (world, preparation, columns, shear progress) as bytes, and back
   /// into a test built from the same spec; see core/engine/state_archive.hpp.
@@ -337,7 +340,9 @@ class InterfaceShearTest {
   [[nodiscard]] double coordination_number() const {
     std::size_t pp = 0, pw = 0;
     world_.for_each_contact([&](const auto& c) { ++(c.wall >= 0 ? pw : pp); });
-    return world_.size() > 0 ? (2.0 * static_cast<double>(pp) + static_cast<double>(pw)) / static_cast<double>(world_.size()) : 0.0;
+    return world_.size() > 0
+               ? (2.0 * static_cast<double>(pp) + static_cast<double>(pw)) / static_cast<double>(world_.size())
+               : 0.0;
   }
 
  private:
@@ -345,9 +350,11 @@ class InterfaceShearTest {
     const ElasticMaterial m{s.density * s.density_scaling, s.shear_modulus, s.poisson};
     PairTable table(4);
     for (std::int32_t a = 0; a < 4; ++a)
-      for (std::int32_t b = a; b < 4; ++b) table.set(static_cast<std::size_t>(a), static_cast<std::size_t>(b), make_pair_params(m, m, 0.0, 0.0));
+      for (std::int32_t b = a; b < 4; ++b)
+        table.set(static_cast<std::size_t>(a), static_cast<std::size_t>(b), make_pair_params(m, m, 0.0, 0.0));
     Model model;
-    if constexpr (std::is_same_v<typename Model::damping_slot, ViscousDamping>) model.damping = {s.damping_normal, s.damping_tangential};
+    if constexpr (std::is_same_v<typename Model::damping_slot, ViscousDamping>)
+      model.damping = {s.damping_normal, s.damping_tangential};
     World<Model, Precision> w(model, {m, m, m, m}, table, s.mass);
     w.set_reorder_every(20);
     return w;
@@ -373,8 +380,8 @@ class InterfaceShearTest {
     const double rough_length = x1 - x0;
     switch (s.surface.kind) {
       case SurfaceKind::regular:
-        surface_ = regular_saw_tooth({s.surface.rt_d50 * d50, s.surface.sw_d50 * d50, s.surface.sr_d50 * d50, s.surface.apex},
-                                     x0, rough_length);
+        surface_ = regular_saw_tooth(
+            {s.surface.rt_d50 * d50, s.surface.sw_d50 * d50, s.surface.sr_d50 * d50, s.surface.apex}, x0, rough_length);
         break;
       case SurfaceKind::irregular: {
         IrregularSawTooth irr;
@@ -387,7 +394,9 @@ class InterfaceShearTest {
         surface_ = irregular_saw_tooth(irr, x0, rough_length);
         break;
       }
-      case SurfaceKind::measured: surface_ = place_measured_profile(s.surface.measured, x0, rough_length); break;
+      case SurfaceKind::measured:
+        surface_ = place_measured_profile(s.surface.measured, x0, rough_length);
+        break;
     }
     // Segment 0 runs from the left run-out across the left dead zone, segments 1 .. n-1 follow
     // the n points of the rough section, the last crosses the right dead zone and run-out.
@@ -432,7 +441,8 @@ class InterfaceShearTest {
     const InterfaceShearSpec& s = spec_;
     const double area = s.length * s.height - surface_area_below();
     const double mean_r2 = (s.d_min * s.d_min + s.d_min * s.d_max + s.d_max * s.d_max) / 12.0;
-    const auto n = static_cast<std::size_t>(std::llround((1.0 - std::max(s.target_porosity, s.expected_porosity)) * area / (std::numbers::pi * mean_r2)));
+    const auto n = static_cast<std::size_t>(
+        std::llround((1.0 - std::max(s.target_porosity, s.expected_porosity)) * area / (std::numbers::pi * mean_r2)));
     std::mt19937_64 rng(s.seed);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     std::vector<double> radii(n);
@@ -440,7 +450,8 @@ class InterfaceShearTest {
     std::sort(radii.begin(), radii.end(), std::greater<>());  // large first: they are the hard ones to fit
     const double rmax = radii.empty() ? 0.0 : radii.front();
     const double cell = 2.0 * rmax;
-    const auto nx = static_cast<std::size_t>(s.length / cell) + 1, ny = static_cast<std::size_t>(growth_height() / cell) + 1;
+    const auto nx = static_cast<std::size_t>(s.length / cell) + 1,
+               ny = static_cast<std::size_t>(growth_height() / cell) + 1;
     std::vector<std::vector<std::size_t>> grid(nx * ny);
     std::vector<double> px, py;
     const double ymin = *std::max_element(surface_.y.begin(), surface_.y.end());
@@ -467,8 +478,8 @@ class InterfaceShearTest {
         placed = true;
       }
       if (!placed)
-        throw std::runtime_error("interface shear: could not place particle " + std::to_string(k) +
-                                 " of " + std::to_string(n) + "; lower initial_radius_fraction");
+        throw std::runtime_error("interface shear: could not place particle " + std::to_string(k) + " of " +
+                                 std::to_string(n) + "; lower initial_radius_fraction");
     }
     world_.reserve(n);
     for (std::size_t k = 0; k < n; ++k)
@@ -491,7 +502,8 @@ class InterfaceShearTest {
   /// equal to quasi_static_limit, over the current sample height.
   [[nodiscard]] double quasi_static_speed() const {
     const double h = world_.walls()[top_wall].y.front();
-    return spec_.quasi_static_limit * h / spec_.d50() * std::sqrt(spec_.normal_stress / (spec_.density * spec_.density_scaling));
+    return spec_.quasi_static_limit * h / spec_.d50() *
+           std::sqrt(spec_.normal_stress / (spec_.density * spec_.density_scaling));
   }
 
   void choose_shear_velocity() {

@@ -49,7 +49,7 @@ struct InterfaceShearSpec {
   /// (a face at 11 degrees, surface B's, then mobilises about tan(11 + 3) = 0.25; the paper
   /// reports 0.215) and, on steep ones, by the grains locked in the valleys.
   double friction_surface = 0.05;
-  double friction_walls = 0.9;      ///< top and side walls (the paper's particle-boundary 0.9)
+  double friction_walls = 0.9;  ///< top and side walls (the paper's particle-boundary 0.9)
   double friction_dead_zone = 0.0;
   double friction_preparation = 0.05;  ///< all contacts during radius expansion
   /// mu_r of the EPSD model. The paper (Wang et al. 2004's model) gives no value; 0.15 makes
@@ -61,7 +61,7 @@ struct InterfaceShearSpec {
   /// is PFC2D's: disks of unit thickness (1 m, with disk masses below), which at 100 kPa press
   /// on each other 1/D50 = 1,430 times harder than disks one D50 thick. Hertz overlaps grow
   /// with that force, and with them the packing density (porosity 0.12) and the softness the
-  /// paper's stress-displacement curves show (README, "The interface shear test").
+  /// paper's stress-displacement curves show (docs/guide/interface-shear.md).
   double thickness = 1.0;
   double density_scaling = 1.0;
   // Loading.
@@ -74,20 +74,20 @@ struct InterfaceShearSpec {
   int columns = 16;
   double column_width_d50 = 2.0;
   // Numerics.
-  double safety = 0.4;  ///< time step as a fraction of the damped critical step at the working load
+  double safety = 0.4;               ///< time step as a fraction of the damped critical step at the working load
   double output_interval = 0.01e-3;  ///< shear displacement between rows of series.csv, m
   double checkpoint_minutes = 10.0;  ///< wall time between checkpoints while shearing; 0 = none
   double servo_relaxation = 0.5;     ///< alpha of the servo: fraction of the stress error corrected per step
   // Preparation.
-  double expected_porosity = 0.13;       ///< what preparation reaches when target_porosity cannot be
-  double growth_porosity = 0.32;         ///< the grains grow to full size in a box this loose
-  double initial_radius_fraction = 0.6;  ///< radii start at this fraction of their size
-  double growth_per_step = 2.0e-5;       ///< relative radius growth per step before the grains jam
-  double jamming_stress_fraction = 0.05;  ///< the grains count as jammed at this fraction of the target stress
+  double expected_porosity = 0.13;              ///< what preparation reaches when target_porosity cannot be
+  double growth_porosity = 0.32;                ///< the grains grow to full size in a box this loose
+  double initial_radius_fraction = 0.6;         ///< radii start at this fraction of their size
+  double growth_per_step = 2.0e-5;              ///< relative radius growth per step before the grains jam
+  double jamming_stress_fraction = 0.05;        ///< the grains count as jammed at this fraction of the target stress
   double preparation_inertial_number = 1.0e-2;  ///< growth rate once jammed, and the servo's speed cap then
-  double expansion_stress_factor = 5.0;  ///< expansion stops early at this multiple of the target stress
-  double consolidation_tolerance = 0.01;  ///< |sigma - target| / target to accept consolidation
-  double unbalanced_force_limit = 0.02;   ///< mean unbalanced force / mean contact force
+  double expansion_stress_factor = 5.0;         ///< expansion stops early at this multiple of the target stress
+  double consolidation_tolerance = 0.01;        ///< |sigma - target| / target to accept consolidation
+  double unbalanced_force_limit = 0.02;         ///< mean unbalanced force / mean contact force
   /// The run stops (exit status 3) when an overlap exceeds this fraction of the smaller radius:
   /// past it Hertz's law describes nothing. With unit-thickness disks, single contacts at the
   /// leading asperity reach half the radius in a stable run.

@@ -25,7 +25,7 @@ struct ModelSpec {
   /// the standard Hertz relation and the two ratios above must be left at zero.
   std::optional<double> restitution;
   std::array<double, 2> gravity{0.0, 0.0};  ///< m/s^2
-  double thickness = 0.0;  ///< out-of-plane thickness for stresses, m; 0 = one mean diameter
+  double thickness = 0.0;                   ///< out-of-plane thickness for stresses, m; 0 = one mean diameter
   MassModel mass = MassModel::sphere;
 };
 
@@ -63,8 +63,8 @@ struct WallSpec {
 
 /// [time]
 struct TimeSpec {
-  std::optional<double> dt;  ///< absent = "auto"
-  double safety = 0.2;       ///< fraction of the critical step used by "auto"
+  std::optional<double> dt;        ///< absent = "auto"
+  double safety = 0.2;             ///< fraction of the critical step used by "auto"
   std::optional<double> duration;  ///< exactly one of duration and steps is set
   std::optional<std::int64_t> steps;
   /// Largest contact force expected, N, that sets the stiffness of the "auto" time step;
@@ -80,9 +80,9 @@ struct NeighbourSpec {
 
 /// [output]
 struct OutputSpec {
-  std::int64_t every = 10;           ///< steps between rows of trajectory.csv
+  std::int64_t every = 10;  ///< steps between rows of trajectory.csv
   bool trajectory = true;
-  std::int64_t snapshot_every = 0;   ///< steps between snapshots; 0 = initial and final only
+  std::int64_t snapshot_every = 0;  ///< steps between snapshots; 0 = initial and final only
 };
 
 struct SceneSpec {

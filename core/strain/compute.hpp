@@ -29,8 +29,9 @@ namespace interphase::strain {
 /// A point is inside the sample where `inside(x, y)` holds and its owner's d/r is at most
 /// `mask_ratio` (default_mask_ratio; infinity switches the automatic mask off).
 template <StrainMeasure Measure = GreenStrain, StrainMethod Method = NearestRatio, SamplePredicate Inside = Everywhere>
-[[nodiscard]] StrainField compute_strain(const Particles& ref, const Particles& cur, const Grid& grid, const Method& method = {},
-                                         const Inside& inside = {}, double mask_ratio = default_mask_ratio) {
+[[nodiscard]] StrainField compute_strain(const Particles& ref, const Particles& cur, const Grid& grid,
+                                         const Method& method = {}, const Inside& inside = {},
+                                         double mask_ratio = default_mask_ratio) {
   const Motion motion = motion_between(ref, cur);
   std::vector<Owner> owners = assign_owners(grid, ref);
   std::vector<std::uint8_t> mask = sample_mask(grid, owners, inside, mask_ratio);

@@ -46,8 +46,8 @@ namespace detail {
 struct DilationEstimate {
   double psi_deg = std::numeric_limits<double>::quiet_NaN();
   double beta_deg = std::numeric_limits<double>::quiet_NaN();
-  SymmetricStrain mean;   ///< the averaged strain increment
-  std::size_t points = 0; ///< grid points averaged
+  SymmetricStrain mean;    ///< the averaged strain increment
+  std::size_t points = 0;  ///< grid points averaged
 };
 
 /// psi and beta of one strain increment tensor.
@@ -56,8 +56,10 @@ struct DilationEstimate {
   d.mean = de;
   const Principal p = principal(de);
   const double diff = p.e1 - p.e2, sum = p.e1 + p.e2;
-  if (diff > 0.0) d.psi_deg = std::asin(std::clamp(sum / diff, -1.0, 1.0)) * 180.0 / std::numbers::pi;
-  else if (sum != 0.0) d.psi_deg = sum > 0.0 ? 90.0 : -90.0;
+  if (diff > 0.0)
+    d.psi_deg = std::asin(std::clamp(sum / diff, -1.0, 1.0)) * 180.0 / std::numbers::pi;
+  else if (sum != 0.0)
+    d.psi_deg = sum > 0.0 ? 90.0 : -90.0;
   if (diff > 0.0) {
     const double compressive = p.theta1_deg + 90.0;  // counter-clockwise from +x
     d.beta_deg = detail::axis_angle(from == BetaFrom::plus_x ? compressive : -compressive);  // -x frame: mirrored

@@ -26,13 +26,13 @@ struct PointStrain {
 
 struct StrainField {
   Grid grid;
-  std::string measure;  ///< "small" or "green"
-  std::string method;   ///< "nearest" or "osullivan"
-  std::vector<Owner> owner;           ///< the owner (Eq. 3-3): index in the reference particles and d/r
+  std::string measure;                    ///< "small" or "green"
+  std::string method;                     ///< "nearest" or "osullivan"
+  std::vector<Owner> owner;               ///< the owner (Eq. 3-3): index in the reference particles and d/r
   std::vector<std::int64_t> particle_id;  ///< ids of the reference particles, by index
-  std::vector<std::uint8_t> inside;   ///< 1 where the point is in the sample and its strain defined
-  std::vector<double> ux, uy;         ///< grid-point displacement
-  std::vector<SymmetricStrain> strain;  ///< NaN where inside is 0
+  std::vector<std::uint8_t> inside;       ///< 1 where the point is in the sample and its strain defined
+  std::vector<double> ux, uy;             ///< grid-point displacement
+  std::vector<SymmetricStrain> strain;    ///< NaN where inside is 0
 
   [[nodiscard]] std::size_t size() const noexcept { return grid.size(); }
   /// The id of point k's owner, -1 for none.

@@ -30,8 +30,10 @@ struct Slope {
 
 /// The gradient at inside point k from the displacements (ux, uy) of the grid points, using
 /// only neighbours that are inside. Empty when a direction has no inside neighbour.
-[[nodiscard]] inline std::optional<Gradient> grid_gradient(const Grid& g, std::span<const double> ux, std::span<const double> uy,
-                                                           std::span<const std::uint8_t> inside, std::size_t k) noexcept {
+[[nodiscard]] inline std::optional<Gradient> grid_gradient(const Grid& g, std::span<const double> ux,
+                                                           std::span<const double> uy,
+                                                           std::span<const std::uint8_t> inside,
+                                                           std::size_t k) noexcept {
   const std::int32_t i = g.column(k), j = g.row(k);
   const std::size_t row = static_cast<std::size_t>(g.nx);
   const auto sx = detail::slope(ux, uy, k, 1, i > 0 && inside[k - 1], i + 1 < g.nx && inside[k + 1], g.dx);

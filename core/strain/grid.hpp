@@ -48,12 +48,18 @@ struct Grid {
   double dx = 1.0, dy = 1.0;
   std::int32_t nx = 0, ny = 0;
 
-  [[nodiscard]] std::size_t size() const noexcept { return static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny); }
+  [[nodiscard]] std::size_t size() const noexcept {
+    return static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
+  }
   [[nodiscard]] std::size_t index(std::int32_t i, std::int32_t j) const noexcept {
     return static_cast<std::size_t>(j) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(i);
   }
-  [[nodiscard]] std::int32_t column(std::size_t k) const noexcept { return static_cast<std::int32_t>(k % static_cast<std::size_t>(nx)); }
-  [[nodiscard]] std::int32_t row(std::size_t k) const noexcept { return static_cast<std::int32_t>(k / static_cast<std::size_t>(nx)); }
+  [[nodiscard]] std::int32_t column(std::size_t k) const noexcept {
+    return static_cast<std::int32_t>(k % static_cast<std::size_t>(nx));
+  }
+  [[nodiscard]] std::int32_t row(std::size_t k) const noexcept {
+    return static_cast<std::int32_t>(k / static_cast<std::size_t>(nx));
+  }
   [[nodiscard]] double x(std::int32_t i) const noexcept { return x0 + dx * i; }
   [[nodiscard]] double y(std::int32_t j) const noexcept { return y0 + dy * j; }
   [[nodiscard]] double x_of(std::size_t k) const noexcept { return x(column(k)); }
@@ -71,8 +77,8 @@ struct Grid {
     const double width = std::max(hi - lo, 0.0);
     const double n = std::max(std::floor(width / h) + 1.0, 2.0);
     if (n > static_cast<double>(std::numeric_limits<std::int32_t>::max()))
-      throw InputError(std::string("grid spacing ") + name + ": " + detail::shortest(h) + " is too fine for the extent " +
-                       detail::shortest(width));
+      throw InputError(std::string("grid spacing ") + name + ": " + detail::shortest(h) +
+                       " is too fine for the extent " + detail::shortest(width));
     first = lo + 0.5 * (width - (n - 1.0) * h);
     return static_cast<std::int32_t>(n);
   };
@@ -81,7 +87,8 @@ struct Grid {
   g.dy = dy;
   g.nx = axis(b.x0, b.x1, dx, "dx", g.x0);
   g.ny = axis(b.y0, b.y1, dy, "dy", g.y0);
-  if (static_cast<double>(g.nx) * static_cast<double>(g.ny) > static_cast<double>(std::numeric_limits<std::int32_t>::max()))
+  if (static_cast<double>(g.nx) * static_cast<double>(g.ny) >
+      static_cast<double>(std::numeric_limits<std::int32_t>::max()))
     throw InputError("grid spacing: " + std::to_string(g.nx) + " x " + std::to_string(g.ny) +
                      " points is more than 2^31 - 1; use a coarser spacing");
   return g;

@@ -20,7 +20,7 @@
 namespace interphase::strain {
 
 struct GridKinematics {
-  std::vector<double> ux, uy;       ///< displacement of each grid point
+  std::vector<double> ux, uy;           ///< displacement of each grid point
   std::vector<SymmetricStrain> strain;  ///< Measure::of(du_i/dX_j) where defined
   std::vector<std::uint8_t> defined;    ///< 1 where the gradient could be formed (inside points only)
 };

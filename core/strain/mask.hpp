@@ -53,8 +53,8 @@ struct Rectangle {
 /// 1 for grid points inside the sample: `inside(x, y)` holds and the owner's d/r is at most
 /// `max_ratio` (pass infinity to switch the automatic rule off).
 template <SamplePredicate P = Everywhere>
-[[nodiscard]] std::vector<std::uint8_t> sample_mask(const Grid& grid, std::span<const Owner> owners, const P& inside = {},
-                                                    double max_ratio = default_mask_ratio) {
+[[nodiscard]] std::vector<std::uint8_t> sample_mask(const Grid& grid, std::span<const Owner> owners,
+                                                    const P& inside = {}, double max_ratio = default_mask_ratio) {
   std::vector<std::uint8_t> mask(grid.size());
   for (std::size_t k = 0; k < grid.size(); ++k)
     mask[k] = owners[k].index >= 0 && owners[k].ratio <= max_ratio && inside(grid.x_of(k), grid.y_of(k));

@@ -13,9 +13,7 @@ namespace interphase::strain {
 /// exx = eyy = cos(theta) - 1.
 struct SmallStrain {
   static constexpr std::string_view name = "small";
-  [[nodiscard]] static SymmetricStrain of(const Gradient& h) noexcept {
-    return {h.xx, h.yy, 0.5 * (h.xy + h.yx)};
-  }
+  [[nodiscard]] static SymmetricStrain of(const Gradient& h) noexcept { return {h.xx, h.yy, 0.5 * (h.xy + h.yx)}; }
 };
 
 /// Eq. 3-1: E_ij = (u_i,j + u_j,i + u_k,i u_k,j) / 2 = (F^T F - I) / 2. Zero for any rigid motion.

@@ -3,9 +3,9 @@
 // on the particle's original or extended rigid body (Eq. 3-4).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
-#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <unordered_map>

@@ -30,9 +30,9 @@ struct SplineWeight {
 using Vec3 = std::array<double, 3>;
 /// Sums over a support; an index a * 3 + b into a symmetric 3x3 uses only a <= b.
 struct MlsSums {
-  std::array<double, 9> m{}, mx{}, my{};          ///< sum w p p^T and its derivatives
-  std::array<Vec3, 2> s{}, sx{}, sy{};             ///< sum w p u_a, and with dw/dX, dw/dY
-  std::array<Vec3, 4> t{};                         ///< sum w p (R - I)_ak, ak = xx, xy, yx, yy
+  std::array<double, 9> m{}, mx{}, my{};  ///< sum w p p^T and its derivatives
+  std::array<Vec3, 2> s{}, sx{}, sy{};    ///< sum w p u_a, and with dw/dX, dw/dY
+  std::array<Vec3, 4> t{};                ///< sum w p (R - I)_ak, ak = xx, xy, yx, yy
   double weight = 0.0;
   std::size_t nodes = 0;
 };
@@ -44,7 +44,9 @@ struct MlsSums {
   return {(c00 * b[0] + c01 * b[1] + c02 * b[2]) / det, (c01 * b[0] + c11 * b[1] + c12 * b[2]) / det,
           (c02 * b[0] + c12 * b[1] + c22 * b[2]) / det};
 }
-[[nodiscard]] inline double dot(const Vec3& a, const Vec3& b) noexcept { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+[[nodiscard]] inline double dot(const Vec3& a, const Vec3& b) noexcept {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
 [[nodiscard]] inline Vec3 times(const std::array<double, 9>& m, const Vec3& v) noexcept {
   return {m[0] * v[0] + m[1] * v[1] + m[2] * v[2], m[1] * v[0] + m[4] * v[1] + m[5] * v[2],
           m[2] * v[0] + m[5] * v[1] + m[8] * v[2]};
@@ -133,8 +135,8 @@ struct OSullivan2003 {
   template <class Measure>
   static void fit(const detail::MlsSums& a, double radius, bool inside, GridKinematics& out, std::size_t k) {
     const auto& m = a.m;
-    const double det = m[0] * (m[4] * m[8] - m[5] * m[5]) - m[1] * (m[1] * m[8] - m[5] * m[2]) +
-                       m[2] * (m[1] * m[5] - m[4] * m[2]);
+    const double det =
+        m[0] * (m[4] * m[8] - m[5] * m[5]) - m[1] * (m[1] * m[8] - m[5] * m[2]) + m[2] * (m[1] * m[5] - m[4] * m[2]);
     if (a.nodes < 3 || !(det > 1e-9 * a.weight * a.weight * a.weight)) return;
     const detail::Vec3 gamma = detail::solve_symmetric(m, {1.0, 0.0, 0.0}, det);
     const auto gamma_k = [&](const std::array<double, 9>& mk, int axis) {
@@ -149,7 +151,8 @@ struct OSullivan2003 {
     if (!inside) return;
     const auto d = [&](int comp, const detail::Vec3& gk, const std::array<detail::Vec3, 2>& sk, int rot) {
       const auto c = static_cast<std::size_t>(comp);
-      return detail::dot(gk, a.s[c]) + detail::dot(gamma, sk[c]) + detail::dot(gamma, a.t[static_cast<std::size_t>(rot)]);
+      return detail::dot(gk, a.s[c]) + detail::dot(gamma, sk[c]) +
+             detail::dot(gamma, a.t[static_cast<std::size_t>(rot)]);
     };
     out.strain[k] = Measure::of({d(0, gx, a.sx, 0), d(0, gy, a.sy, 1), d(1, gx, a.sx, 2), d(1, gy, a.sy, 3)});
     out.defined[k] = 1;

@@ -52,7 +52,8 @@ template <SnapshotLike S>
   const std::size_t mid = r.size() / 2;
   std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(mid), r.end());
   double median = r[mid];
-  if (r.size() % 2 == 0) median = 0.5 * (median + *std::max_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(mid)));
+  if (r.size() % 2 == 0)
+    median = 0.5 * (median + *std::max_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(mid)));
   return 2.0 * median;
 }
 

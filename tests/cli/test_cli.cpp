@@ -34,9 +34,8 @@ class TempDir {
   TempDir() {
     static std::atomic<unsigned> counter{0};
     const auto stamp = std::chrono::steady_clock::now().time_since_epoch().count();
-    path_ = fs::temp_directory_path() /
-            ("interphase-test-cli-" + std::to_string(std::random_device{}()) + "-" +
-             std::to_string(stamp) + "-" + std::to_string(counter++));
+    path_ = fs::temp_directory_path() / ("interphase-test-cli-" + std::to_string(std::random_device{}()) + "-" +
+                                         std::to_string(stamp) + "-" + std::to_string(counter++));
     fs::create_directories(path_);
   }
   ~TempDir() {
@@ -206,8 +205,7 @@ TEST_CASE("A valid scene loads with the values it gives and the documented defau
 
   REQUIRE(s.walls.size() == 1);
   CHECK(s.walls[0].name == "wall-0");
-  CHECK(s.walls[0].points ==
-        std::vector<std::array<double, 2>>{{-0.1, 0.0}, {0.0, 0.0}, {0.1, 0.0}});
+  CHECK(s.walls[0].points == std::vector<std::array<double, 2>>{{-0.1, 0.0}, {0.0, 0.0}, {0.1, 0.0}});
   CHECK(s.walls[0].material == 1);
   CHECK(s.walls[0].velocity == std::array<double, 2>{0.0, 0.0});
 
@@ -225,14 +223,14 @@ TEST_CASE("A valid scene loads with the values it gives and the documented defau
 
 TEST_CASE("Every optional key of a scene is read when given", "[cli][input]") {
   const TempDir dir;
-  std::string text = edit(base, "damping_normal = 0.2\n",
-                          "restitution = 0.5\nthickness = 0.0007\nmass = \"disk\"\n");
+  std::string text = edit(base, "damping_normal = 0.2\n", "restitution = 0.5\nthickness = 0.0007\nmass = \"disk\"\n");
   text = edit(text, "steps = 100\n",
               "duration = 1.0e-4\ndt = 1e-7\nsafety = 0.5\nworking_force = 2.5\n"
               "[neighbours]\nskin = 0.0001\nreorder_every = 0\n"
               "[output]\nevery = 5\ntrajectory = false\nsnapshot_every = 100\n");
-  text += "[[walls]]\nname = \"top\"\npoints = [[0.1, 0.01], [-0.1, 0.01]]\n"
-          "material = \"steel\"\nvelocity = [0.0, -0.01]\n";
+  text +=
+      "[[walls]]\nname = \"top\"\npoints = [[0.1, 0.01], [-0.1, 0.01]]\n"
+      "material = \"steel\"\nvelocity = [0.0, -0.01]\n";
   const scene::SceneSpec s = load_scene(dir.write("scene.toml", text));
   CHECK(s.model.restitution == 0.5);
   CHECK(s.model.thickness == 0.0007);
@@ -261,8 +259,7 @@ TEST_CASE("A scene with no particles is legal", "[cli][input]") {
   CHECK(s.time.duration == 1.0);
 }
 
-TEST_CASE("A particles_file is read with its columns in any order, relative to the scene file",
-          "[cli][input]") {
+TEST_CASE("A particles_file is read with its columns in any order, relative to the scene file", "[cli][input]") {
   const TempDir dir;
   fs::create_directories(dir.path() / "scenes");
   dir.write("scenes/p.csv",
@@ -304,9 +301,8 @@ TEST_CASE("--set overrides a key before validation, and may add a key the file o
   const TempDir dir;
   const fs::path file = dir.write("scene.toml", base);
   const scene::SceneSpec s = load_scene(
-      file, {"time.safety=0.1", "model.rolling=epsd", "materials.0.density=2000",
-             "friction[0].rolling=0.05", "neighbours.skin=1e-4", "output.trajectory=false",
-             "walls.0.velocity=[0.0, -0.5]", "model.mass=\"disk\""});
+      file, {"time.safety=0.1", "model.rolling=epsd", "materials.0.density=2000", "friction[0].rolling=0.05",
+             "neighbours.skin=1e-4", "output.trajectory=false", "walls.0.velocity=[0.0, -0.5]", "model.mass=\"disk\""});
   CHECK(s.time.safety == 0.1);
   CHECK(s.model.rolling == scene::RollingModel::epsd);  // a bare word is taken as a string
   CHECK(s.model.mass == scene::MassModel::disk);
@@ -318,141 +314,299 @@ TEST_CASE("--set overrides a key before validation, and may add a key the file o
   CHECK(load_scene(file).time.safety == 0.2);  // the file itself is untouched
 }
 
-TEST_CASE("Each kind of bad scene is an InputError naming the file, the line, the key and the reason",
-          "[cli][input]") {
+TEST_CASE("Each kind of bad scene is an InputError naming the file, the line, the key and the reason", "[cli][input]") {
   const std::string good_csv = "id,x,y,radius,material\n1,0,0,0.001,sand\n";
   const auto c = GENERATE_REF(values<BadInput>({
-      {"unknown key, with a suggestion", edit(base, "sliding = 0.5", "slidng = 0.5"), "", {},
+      {"unknown key, with a suggestion",
+       edit(base, "sliding = 0.5", "slidng = 0.5"),
+       "",
+       {},
        {"scene.toml:20: friction[0].slidng: unknown key", "did you mean \"sliding\"?"}},
-      {"unknown table", base + "[outputs]\nevery = 5\n", "", {},
+      {"unknown table",
+       base + "[outputs]\nevery = 5\n",
+       "",
+       {},
        {"scene.toml:47: outputs: unknown table", "did you mean \"output\"?"}},
-      {"wrong type", edit(base, "density = 7800", "density = \"heavy\""), "", {},
+      {"wrong type",
+       edit(base, "density = 7800", "density = \"heavy\""),
+       "",
+       {},
        {"scene.toml:14: materials[1].density: expected a number, got string \"heavy\""}},
-      {"wrong type for a table", "output = 3\n" + base, "", {},
+      {"wrong type for a table",
+       "output = 3\n" + base,
+       "",
+       {},
        {"scene.toml:1: output: expected a table, got integer 3"}},
-      {"NaN", edit(base, "x = 0.002", "x = nan"), "", {},
-       {"scene.toml:35: particles[1].x: must be finite, got nan"}},
-      {"infinity in an array", edit(base, "gravity = [0.0, -9.81]", "gravity = [0.0, -inf]"), "", {},
+      {"NaN", edit(base, "x = 0.002", "x = nan"), "", {}, {"scene.toml:35: particles[1].x: must be finite, got nan"}},
+      {"infinity in an array",
+       edit(base, "gravity = [0.0, -9.81]", "gravity = [0.0, -inf]"),
+       "",
+       {},
        {"scene.toml:4: model.gravity[1]: must be finite, got -inf"}},
-      {"non-positive radius", edit(base, "radius = 0.0006", "radius = -0.001"), "", {},
+      {"non-positive radius",
+       edit(base, "radius = 0.0006", "radius = -0.001"),
+       "",
+       {},
        {"scene.toml:37: particles[1].radius: must be positive, got -0.001"}},
-      {"non-positive modulus", edit(base, "shear_modulus = 79e9", "shear_modulus = 0"), "", {},
+      {"non-positive modulus",
+       edit(base, "shear_modulus = 79e9", "shear_modulus = 0"),
+       "",
+       {},
        {"scene.toml:15: materials[1].shear_modulus: must be positive, got 0"}},
-      {"poisson out of range", edit(base, "poisson = 0.3", "poisson = 0.5"), "", {},
+      {"poisson out of range",
+       edit(base, "poisson = 0.3", "poisson = 0.5"),
+       "",
+       {},
        {"scene.toml:10: materials[0].poisson: must be in (-1, 0.5), got 0.5"}},
-      {"missing required key", edit(base, "density = 2650.0\n", ""), "", {},
+      {"missing required key",
+       edit(base, "density = 2650.0\n", ""),
+       "",
+       {},
        {"scene.toml:6: materials[0].density: missing required key"}},
-      {"duplicate material", edit(base, "name = \"steel\"", "name = \"sand\""), "", {},
+      {"duplicate material",
+       edit(base, "name = \"steel\"", "name = \"sand\""),
+       "",
+       {},
        {"scene.toml:13: materials[1].name: duplicate material name \"sand\""}},
       {"missing particle-wall friction pair",
-       edit(base, "[[friction]]\npair = [\"steel\", \"sand\"]\nsliding = 0.9\n", ""), "", {},
-       {"scene.toml:38: friction: no [[friction]] entry for the pair [\"sand\", \"steel\"]",
-        "walls[0]"}},
+       edit(base, "[[friction]]\npair = [\"steel\", \"sand\"]\nsliding = 0.9\n", ""),
+       "",
+       {},
+       {"scene.toml:38: friction: no [[friction]] entry for the pair [\"sand\", \"steel\"]", "walls[0]"}},
       {"missing particle-particle friction pair",
-       edit(base, "[[friction]]\npair = [\"sand\", \"sand\"]\nsliding = 0.5\n", ""), "", {},
+       edit(base, "[[friction]]\npair = [\"sand\", \"sand\"]\nsliding = 0.5\n", ""),
+       "",
+       {},
        {"scene.toml: friction: no [[friction]] entry for the pair [\"sand\", \"sand\"]"}},
       {"duplicate friction pair, in the other order",
        edit(base, "sliding = 0.9\n", "sliding = 0.9\n[[friction]]\npair = [\"sand\", \"steel\"]\nsliding = 0.8\n"),
-       "", {},
+       "",
+       {},
        {"scene.toml:26: friction[2].pair: duplicate entry for the pair [\"sand\", \"steel\"]",
         "already given in friction[1]"}},
-      {"unknown material in a friction pair", edit(base, "[\"steel\", \"sand\"]", "[\"steel\", \"glass\"]"),
-       "", {}, {"scene.toml:23: friction[1].pair[1]: unknown material \"glass\""}},
-      {"rolling friction without a rolling model", edit(base, "sliding = 0.5\n", "sliding = 0.5\nrolling = 0.1\n"),
-       "", {}, {"scene.toml:21: friction[0].rolling:", "set model.rolling = \"epsd\""}},
+      {"unknown material in a friction pair",
+       edit(base, "[\"steel\", \"sand\"]", "[\"steel\", \"glass\"]"),
+       "",
+       {},
+       {"scene.toml:23: friction[1].pair[1]: unknown material \"glass\""}},
+      {"rolling friction without a rolling model",
+       edit(base, "sliding = 0.5\n", "sliding = 0.5\nrolling = 0.1\n"),
+       "",
+       {},
+       {"scene.toml:21: friction[0].rolling:", "set model.rolling = \"epsd\""}},
       {"restitution together with a damping ratio",
-       edit(base, "damping_normal = 0.2\n", "damping_normal = 0.2\nrestitution = 0.5\n"), "", {},
+       edit(base, "damping_normal = 0.2\n", "damping_normal = 0.2\nrestitution = 0.5\n"),
+       "",
+       {},
        {"scene.toml:4: model.restitution: cannot be given together with a nonzero damping ratio"}},
-      {"unknown choice", edit(base, "rolling = \"none\"", "rolling = \"epds\""), "", {},
-       {"scene.toml:2: model.rolling: must be one of \"none\", \"epsd\", got \"epds\"",
-        "did you mean \"epsd\"?"}},
-      {"negative dt", edit(base, "steps = 100", "steps = 100\ndt = -1e-6"), "", {},
+      {"unknown choice",
+       edit(base, "rolling = \"none\"", "rolling = \"epds\""),
+       "",
+       {},
+       {"scene.toml:2: model.rolling: must be one of \"none\", \"epsd\", got \"epds\"", "did you mean \"epsd\"?"}},
+      {"negative dt",
+       edit(base, "steps = 100", "steps = 100\ndt = -1e-6"),
+       "",
+       {},
        {"scene.toml:47: time.dt: must be positive, got -1e-06"}},
-      {"dt neither auto nor a number", edit(base, "steps = 100", "steps = 100\ndt = \"fast\""), "", {},
+      {"dt neither auto nor a number",
+       edit(base, "steps = 100", "steps = 100\ndt = \"fast\""),
+       "",
+       {},
        {"scene.toml:47: time.dt: expected \"auto\" or a number, got string \"fast\""}},
-      {"bad safety", edit(base, "steps = 100", "steps = 100\nsafety = 0"), "", {},
+      {"bad safety",
+       edit(base, "steps = 100", "steps = 100\nsafety = 0"),
+       "",
+       {},
        {"scene.toml:47: time.safety: must be in (0, 1], got 0"}},
-      {"both duration and steps", edit(base, "steps = 100", "steps = 100\nduration = 1.0"), "", {},
+      {"both duration and steps",
+       edit(base, "steps = 100", "steps = 100\nduration = 1.0"),
+       "",
+       {},
        {"scene.toml:46: time.steps: give exactly one of time.duration and time.steps, not both"}},
-      {"neither duration nor steps", edit(base, "steps = 100", "safety = 0.5"), "", {},
+      {"neither duration nor steps",
+       edit(base, "steps = 100", "safety = 0.5"),
+       "",
+       {},
        {"scene.toml:45: time: give exactly one of time.duration (s) and time.steps"}},
-      {"no [time] at all", edit(base, "[time]\nsteps = 100\n", ""), "", {},
+      {"no [time] at all",
+       edit(base, "[time]\nsteps = 100\n", ""),
+       "",
+       {},
        {"scene.toml: time: give exactly one of time.duration (s) and time.steps"}},
-      {"a float where an integer is expected", edit(base, "steps = 100", "steps = 100.0"), "", {},
+      {"a float where an integer is expected",
+       edit(base, "steps = 100", "steps = 100.0"),
+       "",
+       {},
        {"scene.toml:46: time.steps: expected an integer, got floating-point 100.0"}},
-      {"a non-boolean flag", base + "[output]\ntrajectory = 1\n", "", {},
+      {"a non-boolean flag",
+       base + "[output]\ntrajectory = 1\n",
+       "",
+       {},
        {"scene.toml:48: output.trajectory: expected a boolean (true or false), got integer 1"}},
-      {"duplicate particle id", edit(base, "id = 2", "id = 1"), "", {},
+      {"duplicate particle id",
+       edit(base, "id = 2", "id = 1"),
+       "",
+       {},
        {"scene.toml:34: particles[1].id: duplicate id 1 (already used by particles[0]", "on line 27)"}},
-      {"unknown material", edit(base, "material = \"sand\"", "material = \"snad\""), "", {},
+      {"unknown material",
+       edit(base, "material = \"sand\"", "material = \"snad\""),
+       "",
+       {},
        {"scene.toml:31: particles[0].material: unknown material \"snad\"", "did you mean \"sand\"?"}},
-      {"wall with one point", edit(base, "[[-0.1, 0.0], [0.0, 0.0], [0.1, 0.0]]", "[[-0.1, 0.0]]"), "", {},
+      {"wall with one point",
+       edit(base, "[[-0.1, 0.0], [0.0, 0.0], [0.1, 0.0]]", "[[-0.1, 0.0]]"),
+       "",
+       {},
        {"scene.toml:42: walls[0].points: needs at least 2 points, got 1"}},
-      {"wall point that is not a pair", edit(base, "[0.1, 0.0]]", "[0.1]]"), "", {},
+      {"wall point that is not a pair",
+       edit(base, "[0.1, 0.0]]", "[0.1]]"),
+       "",
+       {},
        {"scene.toml:42: walls[0].points[2]: expected an array of 2 numbers [x, y]"}},
-      {"zero-length wall segment", edit(base, "[0.1, 0.0]]", "[0.0, 0.0]]"), "", {},
+      {"zero-length wall segment",
+       edit(base, "[0.1, 0.0]]", "[0.0, 0.0]]"),
+       "",
+       {},
        {"scene.toml:42: walls[0].points[2]: zero-length segment"}},
-      {"both inline particles and a particles_file", base + "[particles_file]\npath = \"p.csv\"\n", good_csv,
-       {}, {"scene.toml:47: particles_file: cannot be used together with inline [[particles]]"}},
-      {"interface_shear beside generic tables", base + "[interface_shear]\nnormal_stress = 1.0e5\n", "", {},
+      {"both inline particles and a particles_file",
+       base + "[particles_file]\npath = \"p.csv\"\n",
+       good_csv,
+       {},
+       {"scene.toml:47: particles_file: cannot be used together with inline [[particles]]"}},
+      {"interface_shear beside generic tables",
+       base + "[interface_shear]\nnormal_stress = 1.0e5\n",
+       "",
+       {},
        {"scene.toml:1: model: unknown table", "known top-level tables: interface_shear"}},
-      {"interface_shear with a negative height", "[interface_shear]\nheight = -0.01\n", "", {},
+      {"interface_shear with a negative height",
+       "[interface_shear]\nheight = -0.01\n",
+       "",
+       {},
        {"scene.toml:2: interface_shear.height: must be positive, got -0.01"}},
-      {"interface_shear with a zero shear velocity", "[interface_shear]\nshear_velocity = 0.0\n", "", {},
+      {"interface_shear with a zero shear velocity",
+       "[interface_shear]\nshear_velocity = 0.0\n",
+       "",
+       {},
        {"scene.toml:2: interface_shear.shear_velocity: must be positive"}},
-      {"interface_shear with an unknown surface kind", "[interface_shear.surface]\nkind = \"wavy\"\n", "", {},
+      {"interface_shear with an unknown surface kind",
+       "[interface_shear.surface]\nkind = \"wavy\"\n",
+       "",
+       {},
        {"scene.toml:2: interface_shear.surface.kind:", "wavy"}},
-      {"interface_shear with dead zones longer than the box", "[interface_shear]\nlength = 0.03\ndead_zone = 0.02\n", "", {},
+      {"interface_shear with dead zones longer than the box",
+       "[interface_shear]\nlength = 0.03\ndead_zone = 0.02\n",
+       "",
+       {},
        {"interface_shear.dead_zone: two dead zones of 0.02 m leave no rough section"}},
       {"interface_shear with a one-point measured profile",
-       "[interface_shear.surface]\nkind = \"measured\"\nprofile = \"p.csv\"\n", "x,y\n0.0,0.0\n", {},
+       "[interface_shear.surface]\nkind = \"measured\"\nprofile = \"p.csv\"\n",
+       "x,y\n0.0,0.0\n",
+       {},
        {"p.csv:2: a profile needs at least two points, got 1"}},
       {"interface_shear with a measured profile whose x goes back",
-       "[interface_shear.surface]\nkind = \"measured\"\nprofile = \"p.csv\"\n", "x,y\n0.0,0.0\n0.002,0.0001\n0.001,0.0\n", {},
+       "[interface_shear.surface]\nkind = \"measured\"\nprofile = \"p.csv\"\n",
+       "x,y\n0.0,0.0\n0.002,0.0001\n0.001,0.0\n",
+       {},
        {"p.csv:4: column x: must increase from row to row"}},
-      {"interface_shear measured without a profile", "[interface_shear.surface]\nkind = \"measured\"\n", "", {},
+      {"interface_shear measured without a profile",
+       "[interface_shear.surface]\nkind = \"measured\"\n",
+       "",
+       {},
        {"interface_shear.surface.profile: kind = \"measured\" needs profile"}},
-      {"interface_shear with an unknown precision", "[interface_shear]\nprecision = \"half\"\n", "", {},
+      {"interface_shear with an unknown precision",
+       "[interface_shear]\nprecision = \"half\"\n",
+       "",
+       {},
        {"scene.toml:2: interface_shear.precision:", "half", "double", "mixed"}},
-      {"interface_shear with a negative checkpoint interval", "[interface_shear]\ncheckpoint_minutes = -1.0\n", "", {},
+      {"interface_shear with a negative checkpoint interval",
+       "[interface_shear]\ncheckpoint_minutes = -1.0\n",
+       "",
+       {},
        {"scene.toml:2: interface_shear.checkpoint_minutes:"}},
-      {"interface_shear with an expected porosity above one", "[interface_shear.preparation]\nexpected_porosity = 1.5\n", "", {},
+      {"interface_shear with an expected porosity above one",
+       "[interface_shear.preparation]\nexpected_porosity = 1.5\n",
+       "",
+       {},
        {"scene.toml:2: interface_shear.preparation.expected_porosity:"}},
-      {"TOML syntax error", edit(base, "density = 7800", "density = = 7800"), "", {},
+      {"TOML syntax error",
+       edit(base, "density = 7800", "density = = 7800"),
+       "",
+       {},
        {"scene.toml:14:11: TOML syntax error: "}},
-      {"CSV: missing column", csv_scene, "id,x,y,material\n1,0,0,sand\n", {},
+      {"CSV: missing column",
+       csv_scene,
+       "id,x,y,material\n1,0,0,sand\n",
+       {},
        {"p.csv:1: column radius: missing from the header"}},
-      {"CSV: unknown column", csv_scene, "id,x,y,radius,material,colour\n1,0,0,0.001,sand,red\n", {},
+      {"CSV: unknown column",
+       csv_scene,
+       "id,x,y,radius,material,colour\n1,0,0,0.001,sand,red\n",
+       {},
        {"p.csv:1: column colour: unknown column"}},
-      {"CSV: wrong number of fields", csv_scene, good_csv + "2,0,0,0.001\n", {},
+      {"CSV: wrong number of fields",
+       csv_scene,
+       good_csv + "2,0,0,0.001\n",
+       {},
        {"p.csv:3: expected 5 fields as in the header, got 4"}},
-      {"CSV: non-numeric", csv_scene, "id,x,y,radius,material\n1,abc,0,0.001,sand\n", {},
+      {"CSV: non-numeric",
+       csv_scene,
+       "id,x,y,radius,material\n1,abc,0,0.001,sand\n",
+       {},
        {"p.csv:2: column x: not a number: \"abc\""}},
-      {"CSV: non-integer id", csv_scene, "id,x,y,radius,material\n1.5,0,0,0.001,sand\n", {},
+      {"CSV: non-integer id",
+       csv_scene,
+       "id,x,y,radius,material\n1.5,0,0,0.001,sand\n",
+       {},
        {"p.csv:2: column id: expected an integer, got \"1.5\""}},
-      {"CSV: NaN", csv_scene, good_csv + "2,0,nan,0.001,sand\n", {},
-       {"p.csv:3: column y: must be finite, got nan"}},
-      {"CSV: non-positive radius", csv_scene, good_csv + "2,0,0,-0.1,sand\n", {},
+      {"CSV: NaN", csv_scene, good_csv + "2,0,nan,0.001,sand\n", {}, {"p.csv:3: column y: must be finite, got nan"}},
+      {"CSV: non-positive radius",
+       csv_scene,
+       good_csv + "2,0,0,-0.1,sand\n",
+       {},
        {"p.csv:3: column radius: must be positive, got -0.1"}},
-      {"CSV: duplicate id", csv_scene, good_csv + "1,0,0,0.001,sand\n", {},
+      {"CSV: duplicate id",
+       csv_scene,
+       good_csv + "1,0,0,0.001,sand\n",
+       {},
        {"p.csv:3: column id: duplicate id 1 (first on line 2)"}},
-      {"CSV: unknown material", csv_scene, good_csv + "2,0,0,0.001,glass\n", {},
+      {"CSV: unknown material",
+       csv_scene,
+       good_csv + "2,0,0,0.001,glass\n",
+       {},
        {"p.csv:3: column material: unknown material \"glass\""}},
-      {"CSV: missing file", edit(csv_scene, "p.csv", "nope.csv"), "", {},
+      {"CSV: missing file",
+       edit(csv_scene, "p.csv", "nope.csv"),
+       "",
+       {},
        {"scene.toml:27: particles_file.path: cannot read", "nope.csv\": no such file"}},
       {"--set without '='", base, "", {"time.safety"}, {"--set time.safety: expected KEY=VALUE"}},
       {"--set with an empty key", base, "", {"=0.1"}, {"--set =0.1: empty key"}},
-      {"--set with an empty path component", base, "", {"time..safety=0.1"},
-       {"--set time..safety: empty component"}},
-      {"--set through a non-table", base, "", {"model.rolling.kind=1"},
+      {"--set with an empty path component", base, "", {"time..safety=0.1"}, {"--set time..safety: empty component"}},
+      {"--set through a non-table",
+       base,
+       "",
+       {"model.rolling.kind=1"},
        {"--set model.rolling.kind: model.rolling is a string, not a table"}},
-      {"--set with an index out of range", base, "", {"materials.5.density=1"},
+      {"--set with an index out of range",
+       base,
+       "",
+       {"materials.5.density=1"},
        {"--set materials.5.density: index 5 is out of range: materials has 2 entries"}},
-      {"--set with a word for an index", base, "", {"materials.sand.density=1"},
+      {"--set with a word for an index",
+       base,
+       "",
+       {"materials.sand.density=1"},
        {"--set materials.sand.density: materials is an array; expected an index"}},
-      {"--set with a bad value", base, "", {"time.safety=2"},
+      {"--set with a bad value",
+       base,
+       "",
+       {"time.safety=2"},
        {"scene.toml (--set time.safety): time.safety: must be in (0, 1], got 2"}},
-      {"--set with a mistyped key", base, "", {"time.saftey=0.1"},
+      {"--set with a mistyped key",
+       base,
+       "",
+       {"time.saftey=0.1"},
        {"scene.toml (--set time.saftey): time.saftey: unknown key", "did you mean \"safety\"?"}},
   }));
   const TempDir dir;
@@ -535,20 +689,24 @@ std::string tiny_shear() { return slurp(INTERPHASE_TINY_SHEAR); }
 
 TEST_CASE("interphase run writes the summary, series, trajectory and snapshots of the contract", "[cli][run]") {
   const TempDir dir;
-  const fs::path file = dir.write("scene.toml", edit(base, "steps = 100", "steps = 100\n\n[output]\nevery = 25\nsnapshot_every = 50"));
+  const fs::path file =
+      dir.write("scene.toml", edit(base, "steps = 100", "steps = 100\n\n[output]\nevery = 25\nsnapshot_every = 50"));
   const fs::path out = dir.path() / "out";
   const auto r = run_main({"run", file.string(), "--out", out.string(), "--threads", "1"});
   INFO(r.err);
   REQUIRE(r.status == 0);
   const std::string summary = slurp(out / "summary.json");
-  for (const char* key : {"\"particles\": 2", "\"steps\": 100", "\"dt_s\"", "\"wall_seconds\"", "\"particle_steps_per_second\"",
-                          "\"dt_rayleigh_s\"", "\"dt_critical_at_working_force_s\"", "\"model\": \"hertz+viscous+mindlin+rolling:none\""})
+  for (const char* key :
+       {"\"particles\": 2", "\"steps\": 100", "\"dt_s\"", "\"wall_seconds\"", "\"particle_steps_per_second\"",
+        "\"dt_rayleigh_s\"", "\"dt_critical_at_working_force_s\"", "\"model\": \"hertz+viscous+mindlin+rolling:none\""})
     CHECK_THAT(summary, Contains(key));
   const std::string trajectory = slurp(out / "trajectory.csv");
   CHECK(trajectory.rfind("step,time,id,x,y,vx,vy,omega,rotation,fx,fy,torque\n", 0) == 0);
   CHECK(std::count(trajectory.begin(), trajectory.end(), '\n') == 1 + 5 * 2);  // steps 0, 25, 50, 75, 100
   const std::string series = slurp(out / "series.csv");
-  CHECK(series.rfind("step,time_s,kinetic_energy_j,elastic_energy_j,contacts,wall_contacts,max_overlap_ratio,wall_wall-0_fx_n", 0) == 0);
+  CHECK(series.rfind(
+            "step,time_s,kinetic_energy_j,elastic_energy_j,contacts,wall_contacts,max_overlap_ratio,wall_wall-0_fx_n",
+            0) == 0);
   for (const char* snap : {"initial.csv", "step-50.csv", "step-100.csv", "final.csv"}) {
     INFO(snap);
     const std::string s = slurp(out / "snapshots" / snap);
@@ -622,7 +780,8 @@ TEST_CASE("interphase orient takes negative angles, a leading plus and the --opt
   CHECK_THAT(j.at("theta_R").get<double>(), Catch::Matchers::WithinAbs(-10.0 - (45.0 + 1.25), 1e-9));
 }
 
-TEST_CASE("interphase orient with a bad or missing angle returns 2 and names the option and the reason", "[cli][orient]") {
+TEST_CASE("interphase orient with a bad or missing angle returns 2 and names the option and the reason",
+          "[cli][orient]") {
   struct BadOrient {
     std::vector<std::string> args;
     std::vector<std::string> fragments;
@@ -674,8 +833,9 @@ std::string strain_snapshot(double shear, std::size_t first = 0, const std::stri
 /// The same particles as a LAMMPS dump with the rotation in column c_rot.
 std::string strain_dump(double shear) {
   std::istringstream csv(strain_snapshot(shear));
-  std::string line, dump = "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n96\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\n"
-                           "ITEM: ATOMS id x y radius c_rot\n";
+  std::string line, dump =
+                        "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n96\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\n"
+                        "ITEM: ATOMS id x y radius c_rot\n";
   std::getline(csv, line);
   while (std::getline(csv, line)) {
     std::replace(line.begin(), line.end(), ',', ' ');
@@ -689,7 +849,8 @@ TEST_CASE("interphase strain writes the grid CSV of the contract and a .vti besi
   const TempDir dir;
   const fs::path ref = dir.write("ref.csv", strain_snapshot(0.0)), cur = dir.write("cur.csv", strain_snapshot(0.01));
   const fs::path out = dir.path() / "fields" / "shear.csv";
-  const auto r = run_main({"strain", ref.string(), cur.string(), "--spacing", "0.5d50", "--measure", "small", "--out", out.string()});
+  const auto r = run_main(
+      {"strain", ref.string(), cur.string(), "--spacing", "0.5d50", "--measure", "small", "--out", out.string()});
   INFO(r.err);
   REQUIRE(r.status == 0);
   CHECK_THAT(r.out, Contains("96 particles") && Contains("measure small, method nearest") && Contains("shear.vti"));
@@ -697,13 +858,15 @@ TEST_CASE("interphase strain writes the grid CSV of the contract and a .vti besi
   CHECK(csv.rfind("x,y,owner,ux,uy,exx,eyy,exy,gamma_max,e_vol,", 0) == 0);
   CHECK(std::count(csv.begin(), csv.end(), '\n') > 200);
   const std::string vti = slurp(dir.path() / "fields" / "shear.vti");
-  CHECK_THAT(vti, Contains("<VTKFile type=\"ImageData\"") && Contains("Name=\"gamma_max\"") && Contains("Name=\"inside\""));
+  CHECK_THAT(vti,
+             Contains("<VTKFile type=\"ImageData\"") && Contains("Name=\"gamma_max\"") && Contains("Name=\"inside\""));
   CHECK_THAT(vti, !Contains("nan"));
-  for (const auto& entry : fs::recursive_directory_iterator(dir.path())) CHECK_THAT(entry.path().string(), !Contains(".tmp-"));
+  for (const auto& entry : fs::recursive_directory_iterator(dir.path()))
+    CHECK_THAT(entry.path().string(), !Contains(".tmp-"));
 
   const fs::path os = dir.path() / "os.csv";
-  const auto o = run_main({"strain", ref.string(), cur.string(), "--method", "osullivan", "--support", "2.5d50", "--out", os.string(),
-                           "--threads", "2"});
+  const auto o = run_main({"strain", ref.string(), cur.string(), "--method", "osullivan", "--support", "2.5d50",
+                           "--out", os.string(), "--threads", "2"});
   INFO(o.err);
   CHECK(o.status == 0);
   CHECK_THAT(o.out, Contains("measure green, method osullivan"));
@@ -712,42 +875,69 @@ TEST_CASE("interphase strain writes the grid CSV of the contract and a .vti besi
 TEST_CASE("interphase strain gives the same grid from LAMMPS dumps as from snapshot CSVs", "[cli][strain]") {
   const TempDir dir;
   const fs::path from_csv = dir.path() / "csv.csv", from_dump = dir.path() / "dump.csv";
-  REQUIRE(run_main({"strain", dir.write("a.csv", strain_snapshot(0.0)).string(), dir.write("b.csv", strain_snapshot(0.02)).string(),
-                    "--out", from_csv.string()}).status == 0);
-  const auto r = run_main({"strain", dir.write("a.dump", strain_dump(0.0)).string(), dir.write("b.dump", strain_dump(0.02)).string(),
-                           "--rotation-column", "c_rot", "--out", from_dump.string()});
+  REQUIRE(run_main({"strain", dir.write("a.csv", strain_snapshot(0.0)).string(),
+                    dir.write("b.csv", strain_snapshot(0.02)).string(), "--out", from_csv.string()})
+              .status == 0);
+  const auto r = run_main({"strain", dir.write("a.dump", strain_dump(0.0)).string(),
+                           dir.write("b.dump", strain_dump(0.02)).string(), "--rotation-column", "c_rot", "--out",
+                           from_dump.string()});
   INFO(r.err);
   REQUIRE(r.status == 0);
   CHECK(slurp(from_csv) == slurp(from_dump));
 }
 
-TEST_CASE("interphase strain with bad input returns 2, names the file, line and column or the option, and writes nothing",
-          "[cli][strain]") {
+TEST_CASE(
+    "interphase strain with bad input returns 2, names the file, line and column or the option, and writes nothing",
+    "[cli][strain]") {
   struct BadStrain {
     std::string what, cur;
     std::vector<std::string> options, fragments;
   };
   const auto c = GENERATE_REF(values<BadStrain>({
-      {"a particle missing from CUR", strain_snapshot(0.01, 2), {}, {"ref.csv:2: column id: particle 1 is missing from", "cur.csv"}},
+      {"a particle missing from CUR",
+       strain_snapshot(0.01, 2),
+       {},
+       {"ref.csv:2: column id: particle 1 is missing from", "cur.csv"}},
       {"a NaN in CUR", edit(strain_snapshot(0.01), "\n1,", "\n1,nan"), {}, {"cur.csv:2: column x: not a number"}},
-      {"a non-positive radius", strain_snapshot(0.01) + "97,0,0,0,0\n", {}, {"cur.csv:98: column radius: must be positive, got 0"}},
-      {"a missing column", strain_snapshot(0.01, 0, "id,x,y,radius,spin"), {}, {"cur.csv:1: column rotation: missing from the header"}},
-      {"a dump without the rotation column", strain_dump(0.01), {"--rotation-column", "c_spin"},
+      {"a non-positive radius",
+       strain_snapshot(0.01) + "97,0,0,0,0\n",
+       {},
+       {"cur.csv:98: column radius: must be positive, got 0"}},
+      {"a missing column",
+       strain_snapshot(0.01, 0, "id,x,y,radius,spin"),
+       {},
+       {"cur.csv:1: column rotation: missing from the header"}},
+      {"a dump without the rotation column",
+       strain_dump(0.01),
+       {"--rotation-column", "c_spin"},
        {"cur.csv:9: column c_spin: missing from ITEM: ATOMS (columns: id x y radius c_rot)"}},
       {"a bad spacing", strain_snapshot(0.01), {"--spacing", "fine"}, {"--spacing: not a number: \"fine\""}},
-      {"a negative spacing", strain_snapshot(0.01), {"--spacing", "1e-3,-1e-3"}, {"--spacing: must be a positive number, got -1e-3"}},
-      {"mixed spacings", strain_snapshot(0.01), {"--spacing", "0.5d50,1e-3"}, {"--spacing: give both spacings in m or both in D50"}},
+      {"a negative spacing",
+       strain_snapshot(0.01),
+       {"--spacing", "1e-3,-1e-3"},
+       {"--spacing: must be a positive number, got -1e-3"}},
+      {"mixed spacings",
+       strain_snapshot(0.01),
+       {"--spacing", "0.5d50,1e-3"},
+       {"--spacing: give both spacings in m or both in D50"}},
       {"an unknown measure", strain_snapshot(0.01), {"--measure", "large"}, {"--measure"}},
       {"an unknown method", strain_snapshot(0.01), {"--method", "voronoi"}, {"--method"}},
-      {"--support without osullivan", strain_snapshot(0.01), {"--support", "2d50"}, {"--support: applies to --method osullivan only"}},
-      {"a bad mask ratio", strain_snapshot(0.01), {"--mask-ratio", "0"}, {"--mask-ratio: must be a positive number, got 0"}},
+      {"--support without osullivan",
+       strain_snapshot(0.01),
+       {"--support", "2d50"},
+       {"--support: applies to --method osullivan only"}},
+      {"a bad mask ratio",
+       strain_snapshot(0.01),
+       {"--mask-ratio", "0"},
+       {"--mask-ratio: must be a positive number, got 0"}},
       {"--out naming the .vti", strain_snapshot(0.01), {"--out", "field.vti"}, {"--out: names the grid CSV"}},
   }));
   const TempDir dir;
   const fs::path ref = dir.write("ref.csv", strain_snapshot(0.0)), cur = dir.write("cur.csv", c.cur);
   const fs::path out = dir.path() / "field.csv";
   std::vector<std::string> args{"strain", ref.string(), cur.string()};
-  if (std::find(c.options.begin(), c.options.end(), "--out") == c.options.end()) args.insert(args.end(), {"--out", out.string()});
+  if (std::find(c.options.begin(), c.options.end(), "--out") == c.options.end())
+    args.insert(args.end(), {"--out", out.string()});
   args.insert(args.end(), c.options.begin(), c.options.end());
   const auto r = run_main(args);
   INFO(c.what << "\n  stderr: " << r.err);
@@ -761,7 +951,9 @@ TEST_CASE("interphase strain with bad input returns 2, names the file, line and 
 TEST_CASE("A rejected strain command leaves an earlier grid untouched", "[cli][strain]") {
   const TempDir dir;
   const fs::path ref = dir.write("ref.csv", strain_snapshot(0.0)), out = dir.path() / "field.csv";
-  REQUIRE(run_main({"strain", ref.string(), dir.write("cur.csv", strain_snapshot(0.01)).string(), "--out", out.string()}).status == 0);
+  REQUIRE(
+      run_main({"strain", ref.string(), dir.write("cur.csv", strain_snapshot(0.01)).string(), "--out", out.string()})
+          .status == 0);
   const std::string before = slurp(out) + slurp(dir.path() / "field.vti");
   const fs::path bad = dir.write("bad.csv", strain_snapshot(0.01, 5));
   CHECK(run_main({"strain", ref.string(), bad.string(), "--out", out.string()}).status == 2);
@@ -771,8 +963,8 @@ TEST_CASE("A rejected strain command leaves an earlier grid untouched", "[cli][s
 TEST_CASE("interphase strain --help names the options and the default output", "[cli][strain]") {
   const auto r = run_main({"strain", "--help"});
   CHECK(r.status == 0);
-  CHECK_THAT(r.out, Contains("--spacing") && Contains("--measure") && Contains("--method") && Contains("--rotation-column") &&
-                        Contains("strain.csv"));
+  CHECK_THAT(r.out, Contains("--spacing") && Contains("--measure") && Contains("--method") &&
+                        Contains("--rotation-column") && Contains("strain.csv"));
 }
 
 TEST_CASE("interphase run of a small interface shear test writes the contract's files and keys", "[cli][run][slow]") {
@@ -804,7 +996,8 @@ TEST_CASE("interphase run of a small interface shear test writes the contract's 
 
   // Stopped at 0.1 mm and resumed on another thread count: the same outputs, to the byte.
   const fs::path split = dir.path() / "split";
-  const auto stopped = run_main({"run", file.string(), "--out", split.string(), "--no-progress", "--no-figures", "--stop-at", "0.1"});
+  const auto stopped =
+      run_main({"run", file.string(), "--out", split.string(), "--no-progress", "--no-figures", "--stop-at", "0.1"});
   INFO(stopped.err);
   REQUIRE(stopped.status == 0);
   CHECK(fs::exists(split / "checkpoint.bin"));
@@ -823,7 +1016,9 @@ TEST_CASE("interphase run of a small interface shear test writes the contract's 
   CHECK(again.status == 2);
   CHECK_THAT(again.err, Contains("nothing to resume"));
   const fs::path changed = dir.path() / "changed";
-  REQUIRE(run_main({"run", file.string(), "--out", changed.string(), "--no-progress", "--no-figures", "--stop-at", "0.05"}).status == 0);
+  REQUIRE(
+      run_main({"run", file.string(), "--out", changed.string(), "--no-progress", "--no-figures", "--stop-at", "0.05"})
+          .status == 0);
   dir.write("shear.toml", slurp(file) + "\n# edited\n");
   const auto refused = run_main({"run", "--resume", changed.string(), "--no-progress"});
   CHECK(refused.status == 2);
@@ -837,21 +1032,35 @@ TEST_CASE("interphase run of a small interface shear test writes the contract's 
 
 extern char** environ;
 
-TEST_CASE("An interface shear run killed with SIGKILL mid-shear resumes to the same outputs, to the byte; a truncated checkpoint is refused",
-          "[cli][run][slow]") {
+TEST_CASE(
+    "An interface shear run killed with SIGKILL mid-shear resumes to the same outputs, to the byte; a truncated "
+    "checkpoint is refused",
+    "[cli][run][slow]") {
   const TempDir dir;
   const fs::path file = dir.write("shear.toml", tiny_shear());
   // A checkpoint every 0.06 s, and a shear slow enough (about 4 s of wall time) to be killed in.
   const std::string often = "interface_shear.checkpoint_minutes=0.001", slow = "interface_shear.shear_velocity=0.001";
   const fs::path whole = dir.path() / "whole";
-  REQUIRE(run_main({"run", file.string(), "--out", whole.string(), "--no-progress", "--no-figures", "--set", often, "--set", slow})
+  REQUIRE(run_main({"run", file.string(), "--out", whole.string(), "--no-progress", "--no-figures", "--set", often,
+                    "--set", slow})
               .status == 0);
 
   // The same run as a process of its own, killed (no chance to clean up) while it is shearing,
   // after it has rewritten its checkpoint a few times since preparation ended.
   const fs::path killed = dir.path() / "killed";
-  std::vector<std::string> argv{INTERPHASE_PROGRAM_PATH, "run", file.string(), "--out", killed.string(), "--no-progress",
-                                "--no-figures", "--set", often, "--set", slow, "--status-file", (killed / "status.json").string()};
+  std::vector<std::string> argv{INTERPHASE_PROGRAM_PATH,
+                                "run",
+                                file.string(),
+                                "--out",
+                                killed.string(),
+                                "--no-progress",
+                                "--no-figures",
+                                "--set",
+                                often,
+                                "--set",
+                                slow,
+                                "--status-file",
+                                (killed / "status.json").string()};
   std::vector<char*> args;
   for (auto& a : argv) args.push_back(a.data());
   args.push_back(nullptr);
@@ -895,7 +1104,7 @@ TEST_CASE("An interface shear run killed with SIGKILL mid-shear resumes to the s
 
 // ---- interphase bands ----------------------------------------------------------------------------
 
-#include <array>       // here rather than at the top: this section is appended to a shared file
+#include <array>  // here rather than at the top: this section is appended to a shared file
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -924,8 +1133,8 @@ struct SyntheticRun {
     std::int64_t id = 1;
     for (int j = 0; (0.5 + j * 0.866) * d50 < height - top - 0.5 * d50; ++j)
       for (int i = 0; (i + 0.5 + 0.5 * (j % 2)) * d50 < length; ++i)
-        g.push_back({id++, (i + 0.5 + 0.5 * (j % 2) + 0.3 * (u(rng) - 0.5)) * d50, top + (0.5 + j * 0.866 + 0.3 * (u(rng) - 0.5)) * d50,
-                     (0.42 + 0.08 * u(rng)) * d50});
+        g.push_back({id++, (i + 0.5 + 0.5 * (j % 2) + 0.3 * (u(rng) - 0.5)) * d50,
+                     top + (0.5 + j * 0.866 + 0.3 * (u(rng) - 0.5)) * d50, (0.42 + 0.08 * u(rng)) * d50});
     return g;
   }
   /// (ux, uy, rotation) of a grain at height y after the lower boundary moved u (m) left.
@@ -954,8 +1163,8 @@ struct SyntheticRun {
         for (const auto& g : grains()) {
           if (std::abs(g.x - length * (c + 0.5) / 16) > d50) continue;
           const auto m = motion(g.y, u);
-          s << label << ',' << c + 1 << ',' << g.id << ',' << 1e3 * g.x << ',' << 1e3 * g.y << ',' << 1e3 * (g.x + m[0]) << ','
-            << 1e3 * (g.y + m[1]) << ',' << 1e3 * m[0] << ',' << 1e3 * m[1] << '\n';
+          s << label << ',' << c + 1 << ',' << g.id << ',' << 1e3 * g.x << ',' << 1e3 * g.y << ',' << 1e3 * (g.x + m[0])
+            << ',' << 1e3 * (g.y + m[1]) << ',' << 1e3 * m[0] << ',' << 1e3 * m[1] << '\n';
         }
     }
     return s.str();
@@ -963,7 +1172,8 @@ struct SyntheticRun {
   std::string summary() const {
     std::ostringstream s;
     s.precision(17);
-    s << "{\n  \"particles\": " << grains().size() << ",\n  \"steps\": 1000,\n  \"peak_stress_ratio\": " << std::tan(std::numbers::pi / 6)
+    s << "{\n  \"particles\": " << grains().size()
+      << ",\n  \"steps\": 1000,\n  \"peak_stress_ratio\": " << std::tan(std::numbers::pi / 6)
       << ",\n  \"shear_displacement_at_peak_mm\": 1.0,\n  \"residual_stress_ratio\": 0.4,\n  \"d50_m\": " << d50
       << ",\n  \"box\": {\"length_m\": " << length << ", \"height_m\": " << height << ", \"dead_zone_m\": " << dead
       << "},\n  \"surface_top_m\": " << top << ",\n  \"snapshots_mm\": [0.5, 1.0, 2.0]\n}\n";
@@ -1031,12 +1241,15 @@ TEST_CASE("interphase bands on a synthetic run finds the band, its orientation a
   CHECK(j.at("snapshots").size() == 3);
   // The tables, the strain grids, and summary.json with its keys in order and the new one.
   const std::string csv = slurp(run.dir / "orientations.csv");
-  CHECK(csv.rfind("table,band,region,snapshot_mm,theta_b_deg,phi_p_deg,psi_p_deg,beta_deg,theta_C_deg,theta_R_deg,theta_V_deg,theta_A_deg", 0) == 0);
+  CHECK(csv.rfind("table,band,region,snapshot_mm,theta_b_deg,phi_p_deg,psi_p_deg,beta_deg,theta_C_deg,theta_R_deg,"
+                  "theta_V_deg,theta_A_deg",
+                  0) == 0);
   CHECK_THAT(csv, Contains("\n3.2,S2,lower_half,1,") && Contains("\n3.3,S1 right end,right_third,1,"));
   std::istringstream lines(csv);
   for (std::string line; std::getline(lines, line);) CHECK(std::count(line.begin(), line.end(), ',') == 12);
   CHECK_THAT(slurp(run.dir / "orientations.md"), Contains("| S2 |") && Contains("theta_R"));
-  for (const char* grid : {"nearest-0.50mm.csv", "osullivan-2.00mm.csv", "nearest-final.csv", "nearest-2.00mm.vti", "increment-0.50-1.00mm.csv"})
+  for (const char* grid : {"nearest-0.50mm.csv", "osullivan-2.00mm.csv", "nearest-final.csv", "nearest-2.00mm.vti",
+                           "increment-0.50-1.00mm.csv"})
     CHECK(fs::exists(run.dir / "strain" / grid));
   CHECK(slurp(run.dir / "strain" / "nearest-1.00mm.csv").rfind("x,y,owner,ux,uy,exx,eyy,exy,gamma_max,e_vol,", 0) == 0);
   const auto s = nlohmann::ordered_json::parse(slurp(run.dir / "summary.json"));
@@ -1049,7 +1262,8 @@ TEST_CASE("interphase bands on a synthetic run finds the band, its orientation a
   for (const auto& [key, value] : before.items()) old_keys.push_back(key);
   old_keys.push_back("shear_band_thickness_d50");
   CHECK(keys == old_keys);
-  for (const auto& entry : fs::recursive_directory_iterator(run.dir)) CHECK_THAT(entry.path().string(), !Contains(".tmp-"));
+  for (const auto& entry : fs::recursive_directory_iterator(run.dir))
+    CHECK_THAT(entry.path().string(), !Contains(".tmp-"));
 
   // A second run replaces the key rather than adding another; --column and --snapshot choose.
   const auto again = run_main({"bands", run.dir.string(), "--no-plots", "--column", "4", "--snapshot", "1.00"});
@@ -1062,7 +1276,8 @@ TEST_CASE("interphase bands on a synthetic run finds the band, its orientation a
   CHECK(nlohmann::ordered_json::parse(slurp(run.dir / "summary.json")).size() == before.size() + 1);
 }
 
-TEST_CASE("interphase bands with bad input returns 2, names the file and the reason, and writes nothing", "[cli][bands]") {
+TEST_CASE("interphase bands with bad input returns 2, names the file and the reason, and writes nothing",
+          "[cli][bands]") {
   struct BadBands {
     std::string what;
     std::function<void(const fs::path&)> spoil;
@@ -1076,31 +1291,70 @@ TEST_CASE("interphase bands with bad input returns 2, names the file and the rea
   };
   const auto c = GENERATE_REF(values<BadBands>({
       {"no run directory", [](const fs::path& d) { fs::remove_all(d); }, {}, {"run: no such directory"}},
-      {"no summary", [](const fs::path& d) { fs::remove(d / "summary.json"); }, {}, {"summary.json: cannot read the run summary: no such file"}},
-      {"a summary that is not JSON", [](const fs::path& d) { std::ofstream(d / "summary.json") << "{\"d50_m\": 0.0007,"; }, {},
+      {"no summary",
+       [](const fs::path& d) { fs::remove(d / "summary.json"); },
+       {},
+       {"summary.json: cannot read the run summary: no such file"}},
+      {"a summary that is not JSON",
+       [](const fs::path& d) { std::ofstream(d / "summary.json") << "{\"d50_m\": 0.0007,"; },
+       {},
        {"summary.json: not valid JSON"}},
-      {"a summary without d50_m", [&](const fs::path& d) { replace_in(d / "summary.json", "\"d50_m\"", "\"d_50\""); }, {},
+      {"a summary without d50_m",
+       [&](const fs::path& d) { replace_in(d / "summary.json", "\"d50_m\"", "\"d_50\""); },
+       {},
        {"summary.json: key d50_m: missing"}},
-      {"a summary with a text peak", [&](const fs::path& d) { replace_in(d / "summary.json", "\"shear_displacement_at_peak_mm\": 1.0", "\"shear_displacement_at_peak_mm\": \"1\""); },
-       {}, {"summary.json: key shear_displacement_at_peak_mm: must be a number"}},
-      {"no columns.csv", [](const fs::path& d) { fs::remove(d / "columns.csv"); }, {}, {"columns.csv: cannot read the particle columns: no such file"}},
-      {"a malformed columns.csv row", [&](const fs::path& d) { replace_in(d / "columns.csv", "\n0.50,1,", "\n0.50,one,"); }, {},
+      {"a summary with a text peak",
+       [&](const fs::path& d) {
+         replace_in(d / "summary.json", "\"shear_displacement_at_peak_mm\": 1.0",
+                    "\"shear_displacement_at_peak_mm\": \"1\"");
+       },
+       {},
+       {"summary.json: key shear_displacement_at_peak_mm: must be a number"}},
+      {"no columns.csv",
+       [](const fs::path& d) { fs::remove(d / "columns.csv"); },
+       {},
+       {"columns.csv: cannot read the particle columns: no such file"}},
+      {"a malformed columns.csv row",
+       [&](const fs::path& d) { replace_in(d / "columns.csv", "\n0.50,1,", "\n0.50,one,"); },
+       {},
        {"columns.csv:2: column column: not a number: \"one\""}},
-      {"a short columns.csv row", [](const fs::path& d) { std::ofstream(d / "columns.csv", std::ios::app) << "2.00,9,1,0\n"; }, {},
+      {"a short columns.csv row",
+       [](const fs::path& d) { std::ofstream(d / "columns.csv", std::ios::app) << "2.00,9,1,0\n"; },
+       {},
        {"columns.csv:", "expected 9 fields as in the header, got 4"}},
-      {"columns.csv without ux_mm", [&](const fs::path& d) { replace_in(d / "columns.csv", "ux_mm", "u_mm"); }, {},
+      {"columns.csv without ux_mm",
+       [&](const fs::path& d) { replace_in(d / "columns.csv", "ux_mm", "u_mm"); },
+       {},
        {"columns.csv:1: column ux_mm: missing from the header"}},
-      {"a column that is not there", [](const fs::path&) {}, {"--column", "17"}, {"columns.csv: no rows for particle column 17 (columns 1 to 16)"}},
-      {"no start.csv", [](const fs::path& d) { fs::remove(d / "snapshots" / "start.csv"); }, {}, {"start.csv: cannot read the snapshot: no such file"}},
-      {"a listed snapshot missing", [](const fs::path& d) { fs::remove(d / "snapshots" / "shear-1.00mm.csv"); }, {},
+      {"a column that is not there",
+       [](const fs::path&) {},
+       {"--column", "17"},
+       {"columns.csv: no rows for particle column 17 (columns 1 to 16)"}},
+      {"no start.csv",
+       [](const fs::path& d) { fs::remove(d / "snapshots" / "start.csv"); },
+       {},
+       {"start.csv: cannot read the snapshot: no such file"}},
+      {"a listed snapshot missing",
+       [](const fs::path& d) { fs::remove(d / "snapshots" / "shear-1.00mm.csv"); },
+       {},
        {"shear-1.00mm.csv: cannot read the snapshot: no such file"}},
-      {"a malformed snapshot", [&](const fs::path& d) { replace_in(d / "snapshots" / "shear-2.00mm.csv", "\n1,", "\n1,x"); }, {},
+      {"a malformed snapshot",
+       [&](const fs::path& d) { replace_in(d / "snapshots" / "shear-2.00mm.csv", "\n1,", "\n1,x"); },
+       {},
        {"shear-2.00mm.csv:2: column x: not a number"}},
-      {"a particle missing from a snapshot", [&](const fs::path& d) { replace_in(d / "snapshots" / "shear-0.50mm.csv", "\n1,", "\n100000,"); }, {},
+      {"a particle missing from a snapshot",
+       [&](const fs::path& d) { replace_in(d / "snapshots" / "shear-0.50mm.csv", "\n1,", "\n100000,"); },
+       {},
        {"start.csv:2: column id: particle 1 is missing from", "shear-0.50mm.csv"}},
-      {"a malformed surface.csv", [&](const fs::path& d) { replace_in(d / "surface.csv", "x_m", "x"); }, {}, {"surface.csv:1: column x_m: missing from the header"}},
+      {"a malformed surface.csv",
+       [&](const fs::path& d) { replace_in(d / "surface.csv", "x_m", "x"); },
+       {},
+       {"surface.csv:1: column x_m: missing from the header"}},
       {"a bad spacing", [](const fs::path&) {}, {"--spacing", "0"}, {"--spacing: must be a positive number, got 0"}},
-      {"a snapshot that is not there", [](const fs::path&) {}, {"--snapshot", "3"}, {"--snapshot: no snapshot at 3 mm", "0.50, 1.00, 2.00"}},
+      {"a snapshot that is not there",
+       [](const fs::path&) {},
+       {"--snapshot", "3"},
+       {"--snapshot: no snapshot at 3 mm", "0.50, 1.00, 2.00"}},
       {"column 0", [](const fs::path&) {}, {"--column", "0"}, {"--column"}},
   }));
   const TempDir dir;
@@ -1168,12 +1422,14 @@ safety = { from = 0.1, to = 0.3, step = 0.1 }
   REQUIRE(s.cases.size() == 12);
   // Two last components are both "seed": those keys are named in full.
   CHECK(s.cases[0].name == "rt_d50=0.5,interface_shear.surface.seed=1,interface_shear.sample.seed=7,safety=0.1");
-  CHECK(s.cases[2].values == std::vector<std::string>{"0.5", "1", "7", "0.3"});  // 0.1 + 2 x 0.1, tidied; integers stay integers
+  CHECK(s.cases[2].values ==
+        std::vector<std::string>{"0.5", "1", "7", "0.3"});  // 0.1 + 2 x 0.1, tidied; integers stay integers
   CHECK(s.cases[3].values == std::vector<std::string>{"0.5", "3", "7", "0.1"});
   CHECK(s.cases[6].values == std::vector<std::string>{"2", "1", "7", "0.1"});  // the file's integer 2 stays one
-  CHECK(s.cases[11].overrides == std::vector<std::string>{"interface_shear.surface.sr_d50=0.5", "interface_shear.surface.rt_d50=2",
-                                                           "interface_shear.surface.seed=3", "interface_shear.sample.seed=7",
-                                                           "interface_shear.safety=0.3"});
+  CHECK(s.cases[11].overrides ==
+        std::vector<std::string>{"interface_shear.surface.sr_d50=0.5", "interface_shear.surface.rt_d50=2",
+                                 "interface_shear.surface.seed=3", "interface_shear.sample.seed=7",
+                                 "interface_shear.safety=0.3"});
   // The record in sweep.json reads back to the same sweep.
   const auto back = interphase::cli::sweep_from_json(interphase::cli::sweep_json(s), "sweep.json");
   CHECK(back.cases.size() == s.cases.size());
@@ -1201,7 +1457,8 @@ interface_shear.surface.profile = ["a.csv", "b.csv"]
   CHECK(profiles.cases[1].values[0] == "\"b.csv\"");
 }
 
-TEST_CASE("Each kind of bad sweep file is an InputError naming the file, line, key or case and the reason", "[cli][sweep][input]") {
+TEST_CASE("Each kind of bad sweep file is an InputError naming the file, line, key or case and the reason",
+          "[cli][sweep][input]") {
   struct Bad {
     std::string what, sweep;
     std::vector<std::string> fragments;
@@ -1210,31 +1467,50 @@ TEST_CASE("Each kind of bad sweep file is an InputError naming the file, line, k
   const auto c = GENERATE_REF(values<Bad>({
       {"no [sweep] table", "[vary]\nx = [1]\n", {"sweep.toml:1: vary: unknown table", "known top-level tables: sweep"}},
       {"no sweep table at all", "", {"sweep.toml: sweep: missing table [sweep]"}},
-      {"a typo in [sweep]", head + "thread = 2\n", {"sweep.toml:3: sweep.thread: unknown key; did you mean \"threads\"?"}},
+      {"a typo in [sweep]",
+       head + "thread = 2\n",
+       {"sweep.toml:3: sweep.thread: unknown key; did you mean \"threads\"?"}},
       {"no base", "[sweep]\nname = \"x\"\n", {"sweep.toml", "sweep.base: missing required key"}},
-      {"a base that is not there", "[sweep]\nbase = \"nope.toml\"\n", {"case base", "nope.toml: cannot read the scene file: no such file"}},
+      {"a base that is not there",
+       "[sweep]\nbase = \"nope.toml\"\n",
+       {"case base", "nope.toml: cannot read the scene file: no such file"}},
       {"zero threads", head + "threads = 0\n", {"sweep.toml:3: sweep.threads: must be in [1, 4096], got 0"}},
-      {"an empty list", head + "[sweep.vary]\n\"interface_shear.surface.rt_d50\" = []\n",
+      {"an empty list",
+       head + "[sweep.vary]\n\"interface_shear.surface.rt_d50\" = []\n",
        {"sweep.toml:4: sweep.vary.interface_shear.surface.rt_d50: an empty list gives no cases"}},
-      {"a single value to vary", head + "[sweep.vary]\n\"interface_shear.height\" = 0.01\n",
-       {"sweep.toml:4: sweep.vary.interface_shear.height: expected a list of values or a range", "belongs in [sweep.set]"}},
-      {"a list the scene rejects in [sweep.set]", head + "[sweep.set]\n\"interface_shear.height\" = [0.01]\n",
+      {"a single value to vary",
+       head + "[sweep.vary]\n\"interface_shear.height\" = 0.01\n",
+       {"sweep.toml:4: sweep.vary.interface_shear.height: expected a list of values or a range",
+        "belongs in [sweep.set]"}},
+      {"a list the scene rejects in [sweep.set]",
+       head + "[sweep.set]\n\"interface_shear.height\" = [0.01]\n",
        {"case base", "interface_shear.height: expected a number, got array of 1 element"}},
-      {"a table in a list", head + "[sweep.vary]\n\"interface_shear.height\" = [{a = 1}]\n",
-       {"sweep.toml:4: sweep.vary.interface_shear.height[0]: expected a number, string, boolean or an array of them, got table"}},
-      {"a range going down", head + "[sweep.vary]\n\"interface_shear.height\" = {from = 0.02, to = 0.01, step = 0.005}\n",
+      {"a table in a list",
+       head + "[sweep.vary]\n\"interface_shear.height\" = [{a = 1}]\n",
+       {"sweep.toml:4: sweep.vary.interface_shear.height[0]: expected a number, string, boolean or an array of them, "
+        "got table"}},
+      {"a range going down",
+       head + "[sweep.vary]\n\"interface_shear.height\" = {from = 0.02, to = 0.01, step = 0.005}\n",
        {"sweep.toml:4: sweep.vary.interface_shear.height.to: must be >= from (0.02), got 0.01"}},
-      {"a range with step and count", head + "[sweep.vary]\n\"interface_shear.height\" = {from = 0.01, to = 0.02, step = 0.005, count = 2}\n",
+      {"a range with step and count",
+       head + "[sweep.vary]\n\"interface_shear.height\" = {from = 0.01, to = 0.02, step = 0.005, count = 2}\n",
        {"sweep.vary.interface_shear.height.count: give either step or count, not both or neither"}},
-      {"a range with a typo", head + "[sweep.vary]\n\"interface_shear.height\" = {from = 0.01, to = 0.02, stp = 0.005}\n",
+      {"a range with a typo",
+       head + "[sweep.vary]\n\"interface_shear.height\" = {from = 0.01, to = 0.02, stp = 0.005}\n",
        {"sweep.vary.interface_shear.height.stp: unknown key; did you mean \"step\"?"}},
-      {"a key in both tables", head + "[sweep.set]\n\"interface_shear.height\" = 0.01\n[sweep.vary]\n\"interface_shear.height\" = [0.01, 0.02]\n",
+      {"a key in both tables",
+       head +
+           "[sweep.set]\n\"interface_shear.height\" = 0.01\n[sweep.vary]\n\"interface_shear.height\" = [0.01, 0.02]\n",
        {"sweep.toml:6: sweep.vary.interface_shear.height: is also given in [sweep.set]"}},
-      {"a value the scene rejects", head + "[sweep.vary]\n\"interface_shear.height\" = [0.01, -0.02]\n",
-       {"sweep.toml:3: case height=-0.02: ", "shear.toml (--set interface_shear.height): interface_shear.height: must be positive, got -0.02"}},
-      {"a key the scene does not know", head + "[sweep.vary]\n\"interface_shear.heigth\" = [0.01]\n",
+      {"a value the scene rejects",
+       head + "[sweep.vary]\n\"interface_shear.height\" = [0.01, -0.02]\n",
+       {"sweep.toml:3: case height=-0.02: ",
+        "shear.toml (--set interface_shear.height): interface_shear.height: must be positive, got -0.02"}},
+      {"a key the scene does not know",
+       head + "[sweep.vary]\n\"interface_shear.heigth\" = [0.01]\n",
        {"case heigth=0.01", "interface_shear.heigth: unknown key"}},
-      {"two cases of one name", head + "[sweep.vary]\n\"interface_shear.surface.kind\" = [\"regular\", \"regular\"]\n",
+      {"two cases of one name",
+       head + "[sweep.vary]\n\"interface_shear.surface.kind\" = [\"regular\", \"regular\"]\n",
        {"sweep.toml:3: sweep.vary: two cases would share the directory name \"kind=regular\""}},
       {"a TOML syntax error", head + "[sweep.vary\n", {"sweep.toml:3:", "TOML syntax error"}},
   }));
@@ -1248,7 +1524,8 @@ TEST_CASE("interphase sweep refuses bad options and a base scene that is not an 
           "[cli][sweep][input]") {
   const TempDir dir;
   dir.write("shear.toml", tiny_shear());
-  const fs::path file = dir.write("sweep.toml", "[sweep]\nbase = \"shear.toml\"\n[sweep.vary]\n\"interface_shear.height\" = [0.008, 0.01]\n");
+  const fs::path file = dir.write(
+      "sweep.toml", "[sweep]\nbase = \"shear.toml\"\n[sweep.vary]\n\"interface_shear.height\" = [0.008, 0.01]\n");
   const fs::path out = dir.path() / "out";
   for (const auto& [args, fragment] : std::vector<std::pair<std::vector<std::string>, std::string>>{
            {{"--case", "2"}, "--case: 2 is out of range: " + file.string() + " has 2 cases (0 to 1)"},
@@ -1273,8 +1550,9 @@ TEST_CASE("interphase sweep refuses bad options and a base scene that is not an 
   CHECK_THAT(none.err, Contains("sweep.json: no such file"));
 }
 
-TEST_CASE("interphase sweep runs its cases two at a time, skips finished ones, resumes stopped ones and emits a Slurm array",
-          "[cli][sweep][slow]") {
+TEST_CASE(
+    "interphase sweep runs its cases two at a time, skips finished ones, resumes stopped ones and emits a Slurm array",
+    "[cli][sweep][slow]") {
   ::setenv("INTERPHASE_PROGRAM", INTERPHASE_PROGRAM_PATH, 1);  // the cases run the real program, not this test
   const TempDir dir;
   dir.write("shear.toml", tiny_shear());
@@ -1297,7 +1575,9 @@ base = "shear.toml"
     CHECK_THAT(slurp(c / "run.log"), Contains("==== interphase sweep: case"));
   }
   const std::string summary = slurp(out / "summary.csv");
-  CHECK(summary.rfind("case,interface_shear.surface.rt_d50,status,wall_seconds,particles,porosity,rt_d50,r_max_d50,rn,first_peak_stress_ratio", 0) == 0);
+  CHECK(summary.rfind("case,interface_shear.surface.rt_d50,status,wall_seconds,particles,porosity,rt_d50,r_max_d50,rn,"
+                      "first_peak_stress_ratio",
+                      0) == 0);
   CHECK_THAT(summary, Contains("\nrt_d50=0.5,0.5,finished,") && Contains("\nrt_d50=1,1.0,finished,"));
   CHECK(std::count(summary.begin(), summary.end(), '\n') == 3);
   for (const char* fig : {"sweep_peak.png", "sweep_thickness.png"}) CHECK(fs::exists(out / "figures" / fig));
@@ -1309,11 +1589,13 @@ base = "shear.toml"
 
   // Stopped at 0.1 mm, then continued from the checkpoints.
   const fs::path split = dir.path() / "split";
-  const auto stopped = run_main({"sweep", file.string(), "--out", split.string(), "--jobs", "2", "--no-progress", "--no-figures", "--stop-at", "0.1"});
+  const auto stopped = run_main({"sweep", file.string(), "--out", split.string(), "--jobs", "2", "--no-progress",
+                                 "--no-figures", "--stop-at", "0.1"});
   INFO(stopped.out << stopped.err);
   REQUIRE(stopped.status == 0);
   CHECK_THAT(slurp(split / "summary.csv"), Contains(",stopped at 0.10 mm,"));
-  const auto rest = run_main({"sweep", file.string(), "--out", split.string(), "--jobs", "2", "--no-progress", "--no-figures"});
+  const auto rest =
+      run_main({"sweep", file.string(), "--out", split.string(), "--jobs", "2", "--no-progress", "--no-figures"});
   INFO(rest.out << rest.err);
   REQUIRE(rest.status == 0);
   CHECK_THAT(slurp(split / "cases" / "rt_d50=1" / "summary.json"), Contains("\"resumed\": true"));
@@ -1346,7 +1628,8 @@ base = "shear.toml"
   const std::string md = slurp(dir.path() / "REPRODUCTION.md");
   CHECK_THAT(md, Contains("| `sweep` | 2 of 2 |"));
   CHECK_THAT(md, Contains("Not run: `interphase sweep tools/scenes/sweeps/group-1.toml"));
-  CHECK_THAT(md, Contains("## 5. Roscoe's solution predicts the S2 orientation best") && Contains("| sweep | rt_d50=0.5 |"));
+  CHECK_THAT(
+      md, Contains("## 5. Roscoe's solution predicts the S2 orientation best") && Contains("| sweep | rt_d50=0.5 |"));
   const fs::path empty = dir.path() / "empty";
   fs::create_directories(empty);
   const auto nothing = run_main({"sweep", "--report", empty.string()});
@@ -1384,8 +1667,10 @@ std::pair<double, double> column_extremes(const std::string& csv, const std::str
 }
 }  // namespace
 
-TEST_CASE("From G = 1e6 to 1e12 Pa with dt = auto, impacts return the damping ratio's restitution and a settling packing stays stable",
-          "[cli][stability][slow]") {
+TEST_CASE(
+    "From G = 1e6 to 1e12 Pa with dt = auto, impacts return the damping ratio's restitution and a settling packing "
+    "stays stable",
+    "[cli][stability][slow]") {
   const double zeta = 0.3;
   const double expected = interphase::restitution_for_damping_ratio(zeta);
   std::vector<double> restitutions;
@@ -1441,8 +1726,8 @@ every = 100
     std::ostringstream particles;
     particles << "id,x,y,radius,material\n";
     for (int k = 0; k < 30; ++k)
-      particles << k + 1 << ',' << 0.0015 + 0.0015 * (k % 6) + 0.0002 * (k / 6 % 2) << ',' << 0.001 + 0.0012 * (k / 6) << ','
-                << 0.0004 + 0.00005 * (k % 3) << ",grain\n";
+      particles << k + 1 << ',' << 0.0015 + 0.0015 * (k % 6) + 0.0002 * (k / 6 % 2) << ',' << 0.001 + 0.0012 * (k / 6)
+                << ',' << 0.0004 + 0.00005 * (k % 3) << ",grain\n";
     dir.write("grains.csv", particles.str());
     std::ostringstream gravity;
     gravity << "[model]\ndamping_normal = 0.3\ndamping_tangential = 0.3\ngravity = [0.0, -9.81]\n\n" << material;
@@ -1474,8 +1759,10 @@ every = 200
   CHECK(*hi - *lo < 0.01 * expected);
 }
 
-TEST_CASE("A time step above the critical one stops the run within a few hundred steps with exit 3, the reason and the last good state",
-          "[cli][stability]") {
+TEST_CASE(
+    "A time step above the critical one stops the run within a few hundred steps with exit 3, the reason and the last "
+    "good state",
+    "[cli][stability]") {
   const TempDir dir;
   // Sixty quartz grains stacked in touch on a floor, settling under their weight.
   std::ostringstream particles;
@@ -1492,8 +1779,10 @@ steps = 2000
 )";
   const fs::path file = dir.write("scene.toml", scene);
   const fs::path probe = dir.path() / "probe";
-  REQUIRE(run_main({"run", file.string(), "--out", probe.string(), "--no-progress", "--set", "time.steps=1"}).status == 0);
-  const double planned = nlohmann::json::parse(slurp(probe / "summary.json")).at("dt_critical_at_working_force_s").get<double>();
+  REQUIRE(run_main({"run", file.string(), "--out", probe.string(), "--no-progress", "--set", "time.steps=1"}).status ==
+          0);
+  const double planned =
+      nlohmann::json::parse(slurp(probe / "summary.json")).at("dt_critical_at_working_force_s").get<double>();
   REQUIRE(planned > 0.0);
   auto set_dt = [](double dt) {
     std::ostringstream set;
@@ -1503,7 +1792,8 @@ steps = 2000
   // Below the step planned for the working force the run finishes; the critical step of the
   // contacts it actually has (lighter than planned) is the limit the unstable runs exceed.
   const fs::path stable = dir.path() / "stable";
-  const auto ok = run_main({"run", file.string(), "--out", stable.string(), "--no-progress", "--set", set_dt(0.5 * planned)});
+  const auto ok =
+      run_main({"run", file.string(), "--out", stable.string(), "--no-progress", "--set", set_dt(0.5 * planned)});
   INFO(ok.err);
   REQUIRE(ok.status == 0);
   CHECK(column_extremes(slurp(stable / "series.csv"), "max_overlap_ratio").first < 0.05);
@@ -1513,10 +1803,12 @@ steps = 2000
 
   const double factor = GENERATE(1.5, 3.0, 10.0);
   const fs::path out = dir.path() / "unstable";
-  const auto r = run_main({"run", file.string(), "--out", out.string(), "--no-progress", "--set", set_dt(factor * critical)});
+  const auto r =
+      run_main({"run", file.string(), "--out", out.string(), "--no-progress", "--set", set_dt(factor * critical)});
   INFO("dt = " << factor << " x the critical step; " << r.err);
   REQUIRE(r.status == 3);
-  CHECK_THAT(r.err, Contains("particle") && Contains("critical step") && Contains("time.dt") && Contains("last-good.csv"));
+  CHECK_THAT(r.err,
+             Contains("particle") && Contains("critical step") && Contains("time.dt") && Contains("last-good.csv"));
   // "step N: ..." names the step of the check that failed; the one before passed.
   const auto at = r.err.find("error: step ");
   REQUIRE(at != std::string::npos);
@@ -1605,7 +1897,8 @@ duration = 0.005
     CHECK(s.vx[0] < 0.0);  // they rebounded
   }
   SECTION("zero friction: a grain sliding on a floor keeps its speed and never spins") {
-    const auto [summary, s] = final_state("slide", "[model]\ngravity = [0.0, -9.81]\ndamping_normal = 0.5\n\n" + material + R"(
+    const auto [summary, s] =
+        final_state("slide", "[model]\ngravity = [0.0, -9.81]\ndamping_normal = 0.5\n\n" + material + R"(
 [[friction]]
 pair = ["sand", "sand"]
 sliding = 0.0
@@ -1665,7 +1958,8 @@ namespace cli = interphase::cli;
 
 /// The keys the reference lists, by table path: each table's keys and the tables directly
 /// below it ("" holds the top-level tables), as the loaders' lists have them.
-std::map<std::string, std::multiset<std::string>> reference_keys(const std::vector<cli::FileDoc>& ref, cli::FileDoc::Kind kind) {
+std::map<std::string, std::multiset<std::string>> reference_keys(const std::vector<cli::FileDoc>& ref,
+                                                                 cli::FileDoc::Kind kind) {
   std::map<std::string, std::multiset<std::string>> out;
   for (const auto& f : ref) {
     if (f.kind != kind) continue;
@@ -1674,13 +1968,15 @@ std::map<std::string, std::multiset<std::string>> reference_keys(const std::vect
       for (const auto& k : t.keys) keys.insert(k.name);
       const auto dot = t.path.rfind('.');
       const std::string parent = dot == std::string::npos ? "" : t.path.substr(0, dot);
-      if (parent.empty() || out.contains(parent)) out[parent].insert(t.path.substr(dot == std::string::npos ? 0 : dot + 1));
+      if (parent.empty() || out.contains(parent))
+        out[parent].insert(t.path.substr(dot == std::string::npos ? 0 : dot + 1));
     }
   }
   return out;
 }
 
-std::map<std::string, std::multiset<std::string>> as_sets(const std::map<std::string, std::vector<std::string_view>>& m) {
+std::map<std::string, std::multiset<std::string>> as_sets(
+    const std::map<std::string, std::vector<std::string_view>>& m) {
   std::map<std::string, std::multiset<std::string>> out;
   for (const auto& [path, keys] : m) out[path] = {keys.begin(), keys.end()};
   return out;
@@ -1849,11 +2145,13 @@ account = "a"
 directives = ["--mem=2G"]
 )";
 
-const char* const regenerate = "regenerate it with `build/release/tools/interphase reference scene-keys > docs/reference/scene-keys.md`";
+const char* const regenerate =
+    "regenerate it with `build/release/tools/interphase reference scene-keys > docs/reference/scene-keys.md`";
 }  // namespace
 
-TEST_CASE("The scene-key reference lists exactly the loaders' keys, their defaults, and is docs/reference/scene-keys.md",
-          "[cli][reference]") {
+TEST_CASE(
+    "The scene-key reference lists exactly the loaders' keys, their defaults, and is docs/reference/scene-keys.md",
+    "[cli][reference]") {
   const auto reference = cli::scene_key_reference();
 
   SECTION("Table by table, its keys are the keys the loaders accept") {
@@ -1920,8 +2218,8 @@ steps = 1
 
   SECTION("A file that sets a key shows its value through the reference: each key reads its own member") {
     const TempDir dir;
-    const std::string restitution_scene = edit(edit(generic_keys_scene, "damping_normal = 0.2\n", "restitution = 0.5\n"),
-                                               "damping_tangential = 0.1\n", "");
+    const std::string restitution_scene = edit(
+        edit(generic_keys_scene, "damping_normal = 0.2\n", "restitution = 0.5\n"), "damping_tangential = 0.1\n", "");
     std::vector<std::pair<std::string, cli::ReferenceDefaults>> cases;
     for (const std::string& text : {generic_keys_scene, restitution_scene}) {
       cli::ReferenceDefaults d;

@@ -15,7 +15,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // load_scene reads a file (particles_file and profile paths are relative to it).
   static const std::filesystem::path file =
       std::filesystem::temp_directory_path() / ("interphase-fuzz-scene-" + std::to_string(::getpid()) + ".toml");
-  std::ofstream(file, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+  std::ofstream(file, std::ios::binary | std::ios::trunc)
+      .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   try {
     (void)interphase::cli::load_scene(file);
   } catch (const interphase::InputError&) {

@@ -56,8 +56,9 @@ std::vector<ColumnParticle> ramp_column(double width_d50, double b, double noise
 
 /// A strain field on `g` with simple shear of engineering strain gamma(x, y) (so gamma_max is
 /// gamma), inside where `inside` holds.
-strain::StrainField shear_field(const strain::Grid& g, const std::function<double(double, double)>& gamma,
-                                const std::function<bool(double, double)>& inside = [](double, double) { return true; }) {
+strain::StrainField shear_field(
+    const strain::Grid& g, const std::function<double(double, double)>& gamma,
+    const std::function<bool(double, double)>& inside = [](double, double) { return true; }) {
   strain::StrainField f;
   f.grid = g;
   f.measure = "small";
@@ -120,7 +121,8 @@ std::pair<Assembly, Assembly> sheared_layer(double thickness_d50, double gamma, 
       const double y = (0.5 + j * std::sqrt(3.0) / 2.0 + 0.1 * (u(rng) - 0.5)) * d50;
       const double r = (0.4 + 0.2 * u(rng)) * d50;
       const bool in_layer = y < t;
-      ref.id.push_back(id), ref.x.push_back(x), ref.y.push_back(y), ref.radius.push_back(r), ref.rotation.push_back(0.0);
+      ref.id.push_back(id), ref.x.push_back(x), ref.y.push_back(y), ref.radius.push_back(r),
+          ref.rotation.push_back(0.0);
       cur.id.push_back(id), cur.y.push_back(y), cur.radius.push_back(r);
       cur.x.push_back(x - (in_layer ? shift * (1.0 - y / t) : 0.0));
       cur.rotation.push_back(in_layer ? -0.5 * gamma : 0.0);
@@ -142,7 +144,8 @@ BandFrame layer_frame() {
 
 // ---- the rule shared by both thicknesses ----------------------------------------------------------
 
-TEST_CASE("locate_band: the half level of a box, noise dips of fewer than three samples, the band's median", "[bands][rule]") {
+TEST_CASE("locate_band: the half level of a box, noise dips of fewer than three samples, the band's median",
+          "[bands][rule]") {
   // q = 1 from z = 0 to 10, 0.1 above, up to z = 30; samples every 1.
   std::vector<ProfileSample> box;
   for (int z = 0; z <= 30; ++z) box.push_back({double(z), z <= 10 ? 1.0 : 0.1});
@@ -278,7 +281,8 @@ TEST_CASE("A band thicker than half the sample is refused or flagged as unreliab
 
 // ---- (b) strain fields -----------------------------------------------------------------------------
 
-TEST_CASE("Simple shear confined to a layer gives the strain band thickness within one grid spacing", "[bands][strain]") {
+TEST_CASE("Simple shear confined to a layer gives the strain band thickness within one grid spacing",
+          "[bands][strain]") {
   const double thickness = GENERATE(6.0, 10.0, 15.5);
   const auto [ref, cur] = sheared_layer(thickness, 0.05, 11);
   const strain::Particles p = ref.view(), q = cur.view();
@@ -329,7 +333,9 @@ TEST_CASE("Degenerate strain fields give no band, with the reason", "[bands][str
   }
   SECTION("every point masked") {
     const StrainBand band =
-        strain_band(shear_field(unit_grid(), [](double, double) { return 1.0; }, [](double, double) { return false; }), unit_frame());
+        strain_band(shear_field(
+                        unit_grid(), [](double, double) { return 1.0; }, [](double, double) { return false; }),
+                    unit_frame());
     CHECK_FALSE(band.found());
     CHECK_THAT(band.edges.reason, Contains("no inside grid points"));
     const Mound m = mound_of(shear_field(unit_grid(), [](double, double) { return 1.0; }), band, unit_frame());
@@ -351,7 +357,8 @@ TEST_CASE("A mound-shaped zone gives its peak height and position", "[bands][mou
   const strain::Grid g = unit_grid();
   const strain::StrainField f = shear_field(g, [&](double x, double y) {
     const double h = 8.0 + 17.0 * std::max(0.0, 1.0 - std::abs(x - 70.0) / 50.0);
-    return y <= h && x >= 10.0 && x <= 110.0 ? 1.0 : n[g.index(static_cast<std::int32_t>(x), static_cast<std::int32_t>(y))];
+    return y <= h && x >= 10.0 && x <= 110.0 ? 1.0
+                                             : n[g.index(static_cast<std::int32_t>(x), static_cast<std::int32_t>(y))];
   });
   const StrainBand band = strain_band(f, unit_frame());
   REQUIRE(band.found());
@@ -401,8 +408,8 @@ TEST_CASE("The principal axis of an inclined band gives its angle within 1 degre
 }
 
 TEST_CASE("paper_angle mirrors a line into the -x frame of band_orientation.hpp", "[bands][orientation]") {
-  CHECK(paper_angle(-26.0) == 26.0);    // rising towards -x
-  CHECK(paper_angle(19.0) == -19.0);    // rising towards +x
+  CHECK(paper_angle(-26.0) == 26.0);  // rising towards -x
+  CHECK(paper_angle(19.0) == -19.0);  // rising towards +x
   CHECK(paper_angle(0.0) == 0.0);
   CHECK(paper_angle(90.0) == 90.0);
   CHECK(paper_angle(154.0) == 26.0);
@@ -446,7 +453,8 @@ TEST_CASE("S2 along the surface and rupture bands at both ends come back with th
 }
 
 TEST_CASE("Degenerate regions have no orientation, with the reason", "[bands][orientation]") {
-  const strain::StrainField f = shear_field(unit_grid(), [](double x, double y) { return std::hypot(x - 60.0, y - 20.0) <= 5.0 ? 1.0 : 0.0; });
+  const strain::StrainField f =
+      shear_field(unit_grid(), [](double x, double y) { return std::hypot(x - 60.0, y - 20.0) <= 5.0 ? 1.0 : 0.0; });
   std::vector<std::uint8_t> region(f.size());
   for (std::size_t k = 0; k < f.size(); ++k) region[k] = strain::max_shear(f.strain[k]) > 0.5;
   const BandAxis blob = principal_axis(f, region, unit_frame());
@@ -496,7 +504,8 @@ TEST_CASE("psi_p and beta of a region come from its own increments and give the 
   strain::StrainField f = shear_field(g, [](double, double) { return 0.0; });
   const strain::Bounds region{10.0, 0.0, 110.0, 20.0};
   for (std::size_t k = 0; k < f.size(); ++k)
-    f.strain[k] = region.contains(g.x_of(k), g.y_of(k)) ? strain::SymmetricStrain{0.0, 0.002, 0.01} : strain::SymmetricStrain{-0.01, -0.01, 0.0};
+    f.strain[k] = region.contains(g.x_of(k), g.y_of(k)) ? strain::SymmetricStrain{0.0, 0.002, 0.01}
+                                                        : strain::SymmetricStrain{-0.01, -0.01, 0.0};
   const double psi = std::asin(0.002 / std::hypot(0.002, 0.02)) / deg;
   const RegionTheory t = region_theory(30.0, f, region);
   INFO(t.reason);

@@ -39,8 +39,8 @@ Impact simulate_impact(const ElasticMaterial& m, double radius, double v, bool a
   auto w = make_world<Model, Precision>(m, 0.5, 0.1, zeta, zeta);
   const MassProperties mp = mass_properties(MassModel::sphere, radius, m.density);
   const double e_star = make_pair_params(m, m, 0, 0).e_star;
-  const Impact expected = against_wall ? hertz_impact(v, mp.mass, e_star, radius)
-                                       : hertz_impact(v, 0.5 * mp.mass, e_star, 0.5 * radius);
+  const Impact expected =
+      against_wall ? hertz_impact(v, mp.mass, e_star, radius) : hertz_impact(v, 0.5 * mp.mass, e_star, 0.5 * radius);
   const double dt = expected.duration / steps_per_contact;
   const double gap = 20.0 * v * dt;
   const double o = origin;
@@ -91,8 +91,8 @@ TEST_CASE("A head-on Hertz impact matches the analytic duration, overlap and for
   const double radius = 0.5e-3;
   const MassProperties mp = mass_properties(MassModel::sphere, radius, material.density);
   const double e_star = make_pair_params(material, material, 0, 0).e_star;
-  const Impact expected = wall ? hertz_impact(speed, mp.mass, e_star, radius)
-                               : hertz_impact(speed, 0.5 * mp.mass, e_star, 0.5 * radius);
+  const Impact expected =
+      wall ? hertz_impact(speed, mp.mass, e_star, radius) : hertz_impact(speed, 0.5 * mp.mass, e_star, 0.5 * radius);
   const Impact got = simulate_impact<FullModel>(material, radius, speed, wall);
   INFO("G = " << material.shear_modulus << " Pa, v = " << speed << " m/s, " << (wall ? "on a wall" : "two spheres"));
   CHECK_THAT(got.duration, WithinRel(expected.duration, 0.01));
@@ -122,7 +122,10 @@ TEST_CASE("A restitution coefficient converted to a damping ratio is returned by
   INFO("requested e = " << target << ", zeta = " << zeta << ", measured e = " << e << " at " << speed << " m/s");
   CHECK_THAT(e, WithinRel(target, 0.01));
   SECTION("Tsuji's relation, by contrast, misses it for a Hertz contact") {
-    if (target == 0.5) CHECK(simulate_impact<FrictionlessModel>(quartz(), 0.5e-3, speed, false, tsuji_damping_ratio(target)).restitution > 0.53);
+    if (target == 0.5)
+      CHECK(
+          simulate_impact<FrictionlessModel>(quartz(), 0.5e-3, speed, false, tsuji_damping_ratio(target)).restitution >
+          0.53);
   }
 }
 
@@ -143,7 +146,8 @@ TEST_CASE("A critically damped contact never pulls", "[contact][damping]") {
   CHECK(f.m_roll == 0.0);
 }
 
-TEST_CASE("A sticking contact follows the Mindlin stiffness; a sliding one is capped at mu F_n", "[contact][tangential]") {
+TEST_CASE("A sticking contact follows the Mindlin stiffness; a sliding one is capped at mu F_n",
+          "[contact][tangential]") {
   const PairParams p = make_pair_params(quartz(), quartz(), 0.5, 0.0);
   ContactKinematics<double> c{};
   c.overlap = 2e-7;
@@ -261,7 +265,8 @@ Rebound oblique_rebound(double origin, double speed) {
 
 }  // namespace
 
-TEST_CASE("On stiff grains at 0.1 m, the mixed policy agrees with double; an all-float state fails", "[contact][precision]") {
+TEST_CASE("On stiff grains at 0.1 m, the mixed policy agrees with double; an all-float state fails",
+          "[contact][precision]") {
   // Quartz spheres of 0.5 mm meeting at 0.1 m/s: the largest overlap is about 1.5e-7 m, where a
   // float coordinate near 0.1 m resolves 7.5e-9 m. 100 steps per contact, as a real run takes.
   // Mixed agrees with double within 1e-6 relative (1e-7 for all but the peak force); a float
@@ -269,12 +274,16 @@ TEST_CASE("On stiff grains at 0.1 m, the mixed policy agrees with double; an all
   // wall rebounds with 0.70 instead of 0.42.
   const double origin = 0.1, radius = 0.5e-3, speed = 0.1, zeta = 0.3, per_contact = 100.0;
   for (const bool wall : {false, true}) {
-    const Impact d = simulate_impact<FrictionlessModel, DoublePrecision>(quartz(), radius, speed, wall, zeta, origin, per_contact);
-    const Impact m = simulate_impact<FrictionlessModel, MixedPrecision>(quartz(), radius, speed, wall, zeta, origin, per_contact);
-    const Impact f = simulate_impact<FrictionlessModel, FloatPrecision>(quartz(), radius, speed, wall, zeta, origin, per_contact);
-    INFO((wall ? "on a wall" : "two spheres") << ": restitution double " << d.restitution << ", mixed " << m.restitution
-                                              << ", float " << f.restitution << "; largest overlap double " << d.max_overlap
-                                              << " m, mixed " << m.max_overlap << " m, float " << f.max_overlap << " m");
+    const Impact d =
+        simulate_impact<FrictionlessModel, DoublePrecision>(quartz(), radius, speed, wall, zeta, origin, per_contact);
+    const Impact m =
+        simulate_impact<FrictionlessModel, MixedPrecision>(quartz(), radius, speed, wall, zeta, origin, per_contact);
+    const Impact f =
+        simulate_impact<FrictionlessModel, FloatPrecision>(quartz(), radius, speed, wall, zeta, origin, per_contact);
+    INFO((wall ? "on a wall" : "two spheres")
+         << ": restitution double " << d.restitution << ", mixed " << m.restitution << ", float " << f.restitution
+         << "; largest overlap double " << d.max_overlap << " m, mixed " << m.max_overlap << " m, float "
+         << f.max_overlap << " m");
     CHECK(d.max_overlap > 1e-7);
     CHECK_THAT(m.restitution, WithinRel(d.restitution, 1e-6));
     CHECK_THAT(m.max_overlap, WithinRel(d.max_overlap, 1e-6));

@@ -34,7 +34,8 @@ std::pair<std::set<std::pair<int, int>>, std::set<std::pair<int, int>>> listed_a
   }
   for (std::size_t a = 0; a < w.size(); ++a)
     for (std::size_t b = a + 1; b < w.size(); ++b)
-      if (std::hypot(x[a] - x[b], y[a] - y[b]) < r[a] + r[b]) required.insert({std::min(tag[a], tag[b]), std::max(tag[a], tag[b])});
+      if (std::hypot(x[a] - x[b], y[a] - y[b]) < r[a] + r[b])
+        required.insert({std::min(tag[a], tag[b]), std::max(tag[a], tag[b])});
   return {listed, required};
 }
 
@@ -87,9 +88,12 @@ TEST_CASE("Contact springs survive neighbour rebuilds and reorderings", "[engine
   REQUIRE(springs > 50);
   double worst = 0.0;
   for (std::int32_t tag = 0; tag < static_cast<std::int32_t>(often.size()); ++tag) {
-    const auto a = static_cast<std::size_t>(often.index_of_tag(tag)), b = static_cast<std::size_t>(never.index_of_tag(tag));
+    const auto a = static_cast<std::size_t>(often.index_of_tag(tag)),
+               b = static_cast<std::size_t>(never.index_of_tag(tag));
     worst = std::max(worst, std::abs(often.particles().get<field::X>()[a] - never.particles().get<field::X>()[b]));
-    worst = std::max(worst, std::abs(often.particles().get<field::Rotation>()[a] - never.particles().get<field::Rotation>()[b]) * 0.5e-3);
+    worst = std::max(
+        worst,
+        std::abs(often.particles().get<field::Rotation>()[a] - never.particles().get<field::Rotation>()[b]) * 0.5e-3);
   }
   INFO("largest difference in position (or rotation times radius): " << worst << " m");
   CHECK(worst < 1e-12);
@@ -113,8 +117,8 @@ TEST_CASE("A neighbour rebuild holds hardly more memory than the state between r
   REQUIRE(springs > w.size());
   const double per_particle = double(w.footprint_bytes()) / double(w.size());
   const double peak_per_particle = double(w.peak_footprint_bytes()) / double(w.size());
-  INFO("between rebuilds " << per_particle << " B a particle, at a rebuild's peak " << peak_per_particle
-                           << "; " << double(w.neighbours().size()) / double(w.size()) << " pairs, "
+  INFO("between rebuilds " << per_particle << " B a particle, at a rebuild's peak " << peak_per_particle << "; "
+                           << double(w.neighbours().size()) / double(w.size()) << " pairs, "
                            << double(springs) / double(w.size()) << " springs a particle");
   CHECK(peak_per_particle <= 1.03 * per_particle);
   CHECK(per_particle < 300.0);
@@ -150,7 +154,8 @@ TEST_CASE("Without damping or friction, energy is conserved over 10^5 steps with
   auto w = make_world<FrictionlessModel>(quartz(), 0.0, 0.0);
   add_random_packing(w, 8, 8, 0.3e-3, 0.45e-3, 0.5, 0.0, 5, 1e-3);
   const double side = 8e-3;
-  w.add_wall(Wall::polyline("box", {-0.6e-3, side, side, -0.6e-3, -0.6e-3}, {-0.6e-3, -0.6e-3, side, side, -0.6e-3}, 0));
+  w.add_wall(
+      Wall::polyline("box", {-0.6e-3, side, side, -0.6e-3, -0.6e-3}, {-0.6e-3, -0.6e-3, side, side, -0.6e-3}, 0));
   w.set_time_step(0.05 * w.mode_steps_at_force(w.estimated_working_force()).critical());
   w.initialise();
   const double e0 = w.energy().total();
@@ -347,7 +352,8 @@ TEST_CASE("One and two threads give bit-identical trajectories, wherever the sha
     }
     if (servo) REQUIRE(w.walls()[1].displacement_x < 0.0);
     // Most of the top row still touches the top wall.
-    REQUIRE(std::count_if(w.wall_contacts().begin(), w.wall_contacts().end(), [](const WallContact& c) { return c.wall == 2; }) >= 60);
+    REQUIRE(std::count_if(w.wall_contacts().begin(), w.wall_contacts().end(),
+                          [](const WallContact& c) { return c.wall == 2; }) >= 60);
     REQUIRE(w.neighbours().size() >= parallel_threshold);
     automatic_rebuilds = w.statistics().neighbour_rebuilds - rounds;
     return trajectory_state(w);
@@ -410,8 +416,10 @@ TEST_CASE("A wall sums the elastic part of its contacts' normal forces and their
   CHECK(w.walls()[1].normal_stiffness == 0.0);
 }
 
-TEST_CASE("The health check's overlap, the energies and the stiffness monitor's step are those of every contact, walls included, on any thread count",
-          "[engine][health]") {
+TEST_CASE(
+    "The health check's overlap, the energies and the stiffness monitor's step are those of every contact, walls "
+    "included, on any thread count",
+    "[engine][health]") {
   // A soft packing of 4,900 grains (some 12,000 listed pairs: its loops run on every thread)
   // on a floor one grain is pressed into, the deepest contact of all; the reference goes
   // through for_each_contact, each contact built whole.
@@ -600,7 +608,8 @@ TEST_CASE("A restored state continues bit for bit; a damaged one is refused", "[
   auto build = [] {
     auto w = make_world<FullModel>(quartz(), 0.5, 0.1, 0.3, 0.3);
     add_random_packing(w, 10, 10, 0.3e-3, 0.5e-3, 0.5, 500.0, 5);
-    w.add_wall(Wall::polyline("floor", {-1e-3, 2e-3, 4e-3, 6e-3, 8e-3, 11e-3}, {-1e-3, -0.5e-3, -1e-3, -0.5e-3, -1e-3, -1e-3}, 0));
+    w.add_wall(Wall::polyline("floor", {-1e-3, 2e-3, 4e-3, 6e-3, 8e-3, 11e-3},
+                              {-1e-3, -0.5e-3, -1e-3, -0.5e-3, -1e-3, -1e-3}, 0));
     w.add_wall(Wall::polyline("left", {-1e-3, -1e-3}, {20e-3, -1e-3}, 0));
     w.add_wall(Wall::polyline("right", {11e-3, 11e-3}, {-1e-3, 20e-3}, 0, -0.01, 0.0));
     w.set_gravity(0.0, -9.81);
@@ -869,7 +878,7 @@ TEST_CASE("Two thousand grains in the one cell of a huge grain are listed exactl
   CHECK(missed == 0);
   CHECK(duplicated == 0);
   CHECK(wrong_after_rebuild == 0);
-  CHECK(exact_checks >= 8);  // rebuilt every 20 steps or so
+  CHECK(exact_checks >= 8);   // rebuilt every 20 steps or so
   CHECK(big_contacts > 200);  // the huge grain kept touching small ones
   CHECK(w.neighbours().size() < 2 * w.size());
   CHECK(extent() < 2.0 * R);

@@ -35,48 +35,53 @@ struct TableRow {
 // surface), as printed. The table drops a trailing ".0" ("30", "4" for 4.0), so every number
 // is read as rounded to 0.1 degree.
 const std::vector<TableRow> table_rows = {
-    {"3.2", "A", 30, 4.9, 44, 12.6, 1.0, 6.5, 6.3},
-    {"3.2", "B", 12.2, 8.9, 40, 1.7, -0.6, 0.8, 0.8},
-    {"3.2", "C", 30, 4.5, 40, 12.8, -2.8, 6.6, 6.4},
-    {"3.2", "D", 25.8, 5.5, 40, 10.2, -2.3, 5.2, 5.1},
-    {"3.2", "E", 16.7, 1.6, 42, 7.6, -2.2, 3.8, 3.8},
-    {"3.2", "F", 24.2, 2.1, 41, 11.1, -3.0, 5.7, 5.5},
-    {"3.2", "G", 23, 7.3, 30, 7.9, -11.5, 4.0, 3.9},
-    {"3.3", "A", 30, 8.6, 49, 10.7, 8.3, 5.5, 5.4},
-    {"3.3", "B", 12.2, 4.1, 44, 4.1, 1.1, 2.0, 2.0},
-    {"3.3", "C", 30, 2.5, 42, 13.8, -1.8, 7.1, 6.9},
-    {"3.3", "D", 25.8, 12.7, 47, 6.6, 8.4, 3.3, 3.3},
-    {"3.3", "E", 16.7, 5.2, 49, 5.8, 6.6, 2.9, 2.9},
-    {"3.3", "F", 24.2, 8.3, 47, 8.0, 6.2, 4.1, 4.0},
-    {"3.3", "G", 23, 12.6, 75, 5.2, 36.3, 2.6, 2.6},
+    {"3.2", "A", 30, 4.9, 44, 12.6, 1.0, 6.5, 6.3},   {"3.2", "B", 12.2, 8.9, 40, 1.7, -0.6, 0.8, 0.8},
+    {"3.2", "C", 30, 4.5, 40, 12.8, -2.8, 6.6, 6.4},  {"3.2", "D", 25.8, 5.5, 40, 10.2, -2.3, 5.2, 5.1},
+    {"3.2", "E", 16.7, 1.6, 42, 7.6, -2.2, 3.8, 3.8}, {"3.2", "F", 24.2, 2.1, 41, 11.1, -3.0, 5.7, 5.5},
+    {"3.2", "G", 23, 7.3, 30, 7.9, -11.5, 4.0, 3.9},  {"3.3", "A", 30, 8.6, 49, 10.7, 8.3, 5.5, 5.4},
+    {"3.3", "B", 12.2, 4.1, 44, 4.1, 1.1, 2.0, 2.0},  {"3.3", "C", 30, 2.5, 42, 13.8, -1.8, 7.1, 6.9},
+    {"3.3", "D", 25.8, 12.7, 47, 6.6, 8.4, 3.3, 3.3}, {"3.3", "E", 16.7, 5.2, 49, 5.8, 6.6, 2.9, 2.9},
+    {"3.3", "F", 24.2, 8.3, 47, 8.0, 6.2, 4.1, 4.0},  {"3.3", "G", 23, 12.6, 75, 5.2, 36.3, 2.6, 2.6},
 };
 
 enum class Column { C, R, V, A };
 const char* column_name(Column c) {
   switch (c) {
-    case Column::C: return "theta_C";
-    case Column::R: return "theta_R";
-    case Column::V: return "theta_V";
-    case Column::A: return "theta_A";
+    case Column::C:
+      return "theta_C";
+    case Column::R:
+      return "theta_R";
+    case Column::V:
+      return "theta_V";
+    case Column::A:
+      return "theta_A";
   }
   return "?";
 }
 double printed(const TableRow& r, Column c) {
   switch (c) {
-    case Column::C: return r.theta_C;
-    case Column::R: return r.theta_R;
-    case Column::V: return r.theta_V;
-    case Column::A: return r.theta_A;
+    case Column::C:
+      return r.theta_C;
+    case Column::R:
+      return r.theta_R;
+    case Column::V:
+      return r.theta_V;
+    case Column::A:
+      return r.theta_A;
   }
   return std::numeric_limits<double>::quiet_NaN();
 }
 double engine(double phi, double psi, double beta, Column c) {
   const BandOrientations o = band_orientations(phi, psi, beta);
   switch (c) {
-    case Column::C: return o.theta_C;
-    case Column::R: return o.theta_R;
-    case Column::V: return o.theta_V;
-    case Column::A: return o.theta_A;
+    case Column::C:
+      return o.theta_C;
+    case Column::R:
+      return o.theta_R;
+    case Column::V:
+      return o.theta_V;
+    case Column::A:
+      return o.theta_A;
   }
   return std::numeric_limits<double>::quiet_NaN();
 }
@@ -246,7 +251,7 @@ TEST_CASE("Roscoe's angle is the angle of a line, reduced to (-90, 90]", "[analy
   // beta = -80, psi = -10: beta - alpha = -80 - 50 = -130, the same line as 50.
   CHECK_THAT(roscoe_angle(-10.0, -80.0), WithinAbs(50.0, 1e-12));
   CHECK_THAT(roscoe_angle(0.0, -45.0), WithinAbs(90.0, 1e-12));  // -90 is named 90
-  CHECK_THAT(roscoe_angle(0.0, 45.0), WithinAbs(0.0, 1e-12));  // no dilation: 45 degrees from beta
+  CHECK_THAT(roscoe_angle(0.0, 45.0), WithinAbs(0.0, 1e-12));    // no dilation: 45 degrees from beta
 }
 
 TEST_CASE("Mohr-Coulomb's band depends on phi - psi alone and is twice Arthur's", "[analysis][orientation]") {
@@ -280,8 +285,10 @@ TEST_CASE("Vardoulakis lies between Arthur and Mohr-Coulomb when phi + psi > 0, 
   INFO("phi " << phi << ", psi " << psi);
   const BandOrientations o = band_orientations(phi, psi, 0.0);
   CHECK(o.theta_V <= o.theta_C);
-  if (phi + psi > 0.0) CHECK(o.theta_V >= o.theta_A);
-  else CHECK(o.theta_V < o.theta_A);
+  if (phi + psi > 0.0)
+    CHECK(o.theta_V >= o.theta_A);
+  else
+    CHECK(o.theta_V < o.theta_A);
   const BandOrientations mirror = band_orientations(phi, -phi, 0.0);
   CHECK_THAT(mirror.zeta, WithinAbs(0.0, 1e-12));
   CHECK_THAT(mirror.theta_V, WithinAbs(mirror.theta_A, 1e-12));
@@ -296,7 +303,8 @@ TEST_CASE("The edges of the domain are accepted and give finite angles", "[analy
   CHECK_THAT(band_orientations(30.0, 4.9, -90.0).theta_R, WithinAbs(47.45, 1e-12));  // the same axis
 }
 
-TEST_CASE("Inputs outside the domain are an InputError naming the parameter and the reason", "[analysis][orientation]") {
+TEST_CASE("Inputs outside the domain are an InputError naming the parameter and the reason",
+          "[analysis][orientation]") {
   struct Bad {
     double phi, psi, beta;
     std::vector<std::string> fragments;
@@ -313,10 +321,16 @@ TEST_CASE("Inputs outside the domain are an InputError naming the parameter and 
       {30.0, nan, 44, {"psi_p (peak dilation angle): must be a finite angle in degrees, got nan"}},
       {30.0, -inf, 44, {"psi_p", "got -inf"}},
       {30.0, -90.0, 44, {"psi_p (peak dilation angle): must be in (-90, 90) degrees, got -90"}},
-      {30.0, 30.0, 44, {"psi_p (peak dilation angle): must be less than phi_p (peak friction angle) = 30 degrees",
-                        "dissipates energy", "got 30"}},
+      {30.0,
+       30.0,
+       44,
+       {"psi_p (peak dilation angle): must be less than phi_p (peak friction angle) = 30 degrees", "dissipates energy",
+        "got 30"}},
       {30.0, 45.5, 44, {"psi_p", "must be less than phi_p", "got 45.5"}},
-      {30.0, 4.9, nan, {"beta (major principal strain increment direction): must be a finite angle in degrees, got nan"}},
+      {30.0,
+       4.9,
+       nan,
+       {"beta (major principal strain increment direction): must be a finite angle in degrees, got nan"}},
       {30.0, 4.9, 90.5, {"beta", "must be in [-90, 90] degrees (an axis direction, defined modulo 180), got 90.5"}},
       {30.0, 4.9, -135.0, {"beta", "got -135"}},
   }));

@@ -90,7 +90,8 @@ TEST_CASE("The interface shear box has its rough section between frictionless de
   const auto [first, last] = test.rough_segments();
   for (std::size_t j = 0; j < lower.segments(); ++j) {
     const bool rough = j >= first && j < last;
-    CHECK(lower.segment_material[j] == (rough ? InterfaceShearTest<FullModel>::rough : InterfaceShearTest<FullModel>::dead));
+    CHECK(lower.segment_material[j] ==
+          (rough ? InterfaceShearTest<FullModel>::rough : InterfaceShearTest<FullModel>::dead));
     if (rough) CHECK(lower.x[j] >= s.dead_zone - 1e-12);
     if (rough) CHECK(lower.x[j + 1] <= s.length - s.dead_zone + 1e-12);
   }
@@ -105,10 +106,13 @@ TEST_CASE("The interface shear box has its rough section between frictionless de
   for (const double v : r) solid += std::numbers::pi * v * v / (s.initial_radius_fraction * s.initial_radius_fraction);
   double below = 0.0;
   const Profile& prof = test.surface();
-  for (std::size_t k = 1; k < prof.size(); ++k) below += 0.5 * (prof.y[k] + prof.y[k - 1]) * (prof.x[k] - prof.x[k - 1]);
-  CHECK_THAT(1.0 - solid / (s.length * s.height - below), WithinAbs(std::max(s.target_porosity, s.expected_porosity), 0.01));
+  for (std::size_t k = 1; k < prof.size(); ++k)
+    below += 0.5 * (prof.y[k] + prof.y[k - 1]) * (prof.x[k] - prof.x[k - 1]);
+  CHECK_THAT(1.0 - solid / (s.length * s.height - below),
+             WithinAbs(std::max(s.target_porosity, s.expected_porosity), 0.01));
   for (std::size_t a = 0; a < test.world().size(); ++a)
-    for (std::size_t b = a + 1; b < test.world().size(); ++b) REQUIRE(std::hypot(x[a] - x[b], y[a] - y[b]) >= r[a] + r[b]);
+    for (std::size_t b = a + 1; b < test.world().size(); ++b)
+      REQUIRE(std::hypot(x[a] - x[b], y[a] - y[b]) >= r[a] + r[b]);
   CHECK_THAT(test.surface_roughness().rn, WithinRel(1.0, 1e-9));  // R_t = D50, S_w = 2 D50
 }
 
@@ -127,11 +131,12 @@ TEST_CASE("After preparation the servo holds the normal stress within 2 %", "[sc
   CHECK(p.radius_fraction == 1.0);  // the grains reach their requested sizes
   CHECK(p.porosity < 0.25);
   // Held, not only reached: the stress stays within 2 % over the next 20 000 steps.
-  test.shear([&](const ShearState& st) { CHECK_THAT(st.normal_stress, WithinRel(s.normal_stress, 0.02)); }, [](double) {},
-             [&] { return test.shear_displacement() > 2.0e-5; });
+  test.shear([&](const ShearState& st) { CHECK_THAT(st.normal_stress, WithinRel(s.normal_stress, 0.02)); },
+             [](double) {}, [&] { return test.shear_displacement() > 2.0e-5; });
 }
 
-TEST_CASE("Preparation reports every step it took, its expansion stages cut short by the wall stress", "[scene][interface]") {
+TEST_CASE("Preparation reports every step it took, its expansion stages cut short by the wall stress",
+          "[scene][interface]") {
   InterfaceShearSpec s;
   s.length = 0.016;
   s.height = 0.008;

@@ -53,8 +53,8 @@ Assembly lattice_packing(int nx, int ny, unsigned seed) {
   Assembly a;
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i)
-      a.add(ids[a.size()], (i + 0.5 * (j % 2) + 0.3 * (u(rng) - 0.5)) * s, (j * std::sqrt(3.0) / 2.0 + 0.3 * (u(rng) - 0.5)) * s,
-            (0.175 + 0.35 * u(rng)) * mm);
+      a.add(ids[a.size()], (i + 0.5 * (j % 2) + 0.3 * (u(rng) - 0.5)) * s,
+            (j * std::sqrt(3.0) / 2.0 + 0.3 * (u(rng) - 0.5)) * s, (0.175 + 0.35 * u(rng)) * mm);
   return a;
 }
 
@@ -80,8 +80,12 @@ Assembly moved(const Assembly& a, const std::function<std::array<double, 2>(doub
 /// The affine motion X -> X + H X (H a displacement gradient), each particle spun with the
 /// continuum's rotation (H_yx - H_xy) / 2.
 Assembly affinely(const Assembly& a, const Gradient& h) {
-  return moved(a, [&](double x, double y) { return std::array{x + h.xx * x + h.xy * y, y + h.yx * x + h.yy * y}; },
-               0.5 * (h.yx - h.xy));
+  return moved(
+      a,
+      [&](double x, double y) {
+        return std::array{x + h.xx * x + h.xy * y, y + h.yx * x + h.yy * y};
+      },
+      0.5 * (h.yx - h.xy));
 }
 
 /// Mean of the strain over inside points at least `margin` from the grid's edges.
@@ -117,14 +121,18 @@ StrainField strain_of(const Assembly& ref, const Assembly& cur, double spacing_d
 
 // ---- rigid and affine motions ------------------------------------------------------------------
 
-TEST_CASE("A rigid translation and rotation of the assembly, particles turning with it, gives zero Green strain "
-          "everywhere and exactly cos(theta) - 1 small strain",
-          "[strain][nearest][rigid]") {
+TEST_CASE(
+    "A rigid translation and rotation of the assembly, particles turning with it, gives zero Green strain "
+    "everywhere and exactly cos(theta) - 1 small strain",
+    "[strain][nearest][rigid]") {
   const double theta = GENERATE(0.05, -0.7, 2.5);
   const Assembly ref = lattice_packing(30, 20, 7);
   const double c = std::cos(theta), s = std::sin(theta), cx = 8 * mm, cy = 5 * mm;
   const Assembly cur = moved(
-      ref, [&](double x, double y) { return std::array{cx + c * (x - cx) - s * (y - cy) + 3 * mm, cy + s * (x - cx) + c * (y - cy) - 1 * mm}; },
+      ref,
+      [&](double x, double y) {
+        return std::array{cx + c * (x - cx) - s * (y - cy) + 3 * mm, cy + s * (x - cx) + c * (y - cy) - 1 * mm};
+      },
       theta);
   INFO("theta = " << theta);
 
@@ -141,7 +149,8 @@ TEST_CASE("A rigid translation and rotation of the assembly, particles turning w
   }
 }
 
-TEST_CASE("An affinely deformed packing gives the applied strain on average over the interior", "[strain][nearest][affine]") {
+TEST_CASE("An affinely deformed packing gives the applied strain on average over the interior",
+          "[strain][nearest][affine]") {
   const Gradient h{1.0e-3, 2.0e-3, 0.5e-3, -1.5e-3};
   const Assembly ref = lattice_packing(40, 30, 3);
   const Assembly cur = affinely(ref, h);
@@ -166,7 +175,8 @@ TEST_CASE("Small and Green strains agree to first order: their difference shrink
   const Assembly ref = lattice_packing(30, 20, 11);
   const auto wavy = [&](double amplitude) {
     return moved(ref, [&](double x, double y) {
-      return std::array{x + amplitude * (3 * mm * std::sin(x / (4 * mm)) + y), y + amplitude * 2 * mm * std::cos(y / (3 * mm))};
+      return std::array{x + amplitude * (3 * mm * std::sin(x / (4 * mm)) + y),
+                        y + amplitude * 2 * mm * std::cos(y / (3 * mm))};
     });
   };
   const auto difference = [&](double amplitude) {
@@ -183,7 +193,7 @@ TEST_CASE("Small and Green strains agree to first order: their difference shrink
   };
   const auto [d1, e1] = difference(1e-4);
   const auto [d2, e2] = difference(1e-3);
-  CHECK(d1 < 1e-3 * e1);                 // second order: relative difference of the order of the strain
+  CHECK(d1 < 1e-3 * e1);                       // second order: relative difference of the order of the strain
   CHECK_THAT(d2 / d1, WithinRel(100.0, 0.1));  // ten times the deformation, a hundred times the difference
   CHECK_THAT(e2 / e1, WithinRel(10.0, 0.01));
 }
@@ -208,7 +218,12 @@ TEST_CASE("The O'Sullivan method returns the affine strain at every interior poi
   CHECK(max_abs_strain(strain_of<SmallStrain>(ref, shifted, 0.5, OSullivan2003{})) < 1e-12);
 
   const double c = std::cos(0.4), s = std::sin(0.4);
-  const Assembly turned = moved(ref, [&](double x, double y) { return std::array{c * x - s * y, s * x + c * y}; }, 0.4);
+  const Assembly turned = moved(
+      ref,
+      [&](double x, double y) {
+        return std::array{c * x - s * y, s * x + c * y};
+      },
+      0.4);
   CHECK(max_abs_strain(strain_of<GreenStrain>(ref, turned, 0.5, OSullivan2003{})) < 1e-11);
 }
 
@@ -234,9 +249,11 @@ TEST_CASE("One and two threads give the same field", "[strain][omp]") {
   const Assembly ref = lattice_packing(60, 40, 4);
   const Assembly cur = affinely(ref, {1e-3, 3e-3, -1e-3, 0.0});
   omp_set_num_threads(1);
-  const StrainField one = strain_of<GreenStrain>(ref, cur, 0.25), one_os = strain_of<GreenStrain>(ref, cur, 0.5, OSullivan2003{});
+  const StrainField one = strain_of<GreenStrain>(ref, cur, 0.25),
+                    one_os = strain_of<GreenStrain>(ref, cur, 0.5, OSullivan2003{});
   omp_set_num_threads(2);
-  const StrainField two = strain_of<GreenStrain>(ref, cur, 0.25), two_os = strain_of<GreenStrain>(ref, cur, 0.5, OSullivan2003{});
+  const StrainField two = strain_of<GreenStrain>(ref, cur, 0.25),
+                    two_os = strain_of<GreenStrain>(ref, cur, 0.5, OSullivan2003{});
   CHECK(one.owner == two.owner);
   CHECK(one.ux == two.ux);
   CHECK(io::grid_csv_text(one) == io::grid_csv_text(two));
@@ -286,9 +303,10 @@ TEST_CASE("A tie in d/r goes to the particle with the smaller id, whatever the i
   CHECK(owner_brute_force(p, 0.0, 0.0) == o);
 }
 
-TEST_CASE("On a regular lattice, where grid points tie exactly between two or four particles, the search agrees with "
-          "brute force and ties go to the smallest id",
-          "[strain][owner]") {
+TEST_CASE(
+    "On a regular lattice, where grid points tie exactly between two or four particles, the search agrees with "
+    "brute force and ties go to the smallest id",
+    "[strain][owner]") {
   Assembly a;  // unit spacing, radius 1/2, dyadic coordinates: the ties are exact in floating point
   for (int j = 0; j < 12; ++j)
     for (int i = 0; i < 20; ++i) a.add(1000 - (j * 20 + i), i, j, 0.5);
@@ -308,7 +326,7 @@ TEST_CASE("A point inside a particle belongs to it (d/r < 1) unless a smaller ra
   a.add(2, 1.2 * mm, 0.0, 0.3 * mm);
   const OwnerLocator locate(a.view());
   CHECK(locate.owner_of(-0.5 * mm, 0.0).index == 0);
-  CHECK(locate.owner_of(1.1 * mm, 0.0).index == 1);  // d/r = 1/3 against 1.1
+  CHECK(locate.owner_of(1.1 * mm, 0.0).index == 1);                           // d/r = 1/3 against 1.1
   CHECK_THAT(locate.owner_of(0.75 * mm, 0.0).ratio, WithinRel(0.75, 1e-12));  // 0.75 against 1.5
 }
 
@@ -351,13 +369,14 @@ TEST_CASE("Points outside the sample are masked: by a polygon, and automatically
   }
   CHECK(f.count_inside() < automatic.count_inside());
   CHECK(automatic.count_inside() < g.size());
-  const StrainField everything = compute_strain<GreenStrain>(p, p, g, NearestRatio{}, Everywhere{},
-                                                             std::numeric_limits<double>::infinity());
+  const StrainField everything =
+      compute_strain<GreenStrain>(p, p, g, NearestRatio{}, Everywhere{}, std::numeric_limits<double>::infinity());
   CHECK(everything.count_inside() == g.size());
 }
 
-TEST_CASE("Finite differences are central inside, one-sided at edges and beside masked points, exact for a linear field",
-          "[strain][gradient]") {
+TEST_CASE(
+    "Finite differences are central inside, one-sided at edges and beside masked points, exact for a linear field",
+    "[strain][gradient]") {
   const Grid g{0.0, 0.0, 0.5, 0.25, 8, 7};
   std::vector<double> ux(g.size()), uy(g.size());
   std::vector<std::uint8_t> inside(g.size(), 1);
@@ -395,8 +414,10 @@ TEST_CASE("Principal strains, maximum shear and volumetric strain of simple shea
   CHECK_THAT(principal({-1.0, 1.0, 0.0}).theta1_deg, WithinAbs(90.0, 1e-12));
 }
 
-TEST_CASE("psi and beta of simple shear with dilation: psi = asin(dv / sqrt(dv^2 + g^2)), beta = 45 - psi/2 in the paper's frame",
-          "[strain][dilation]") {
+TEST_CASE(
+    "psi and beta of simple shear with dilation: psi = asin(dv / sqrt(dv^2 + g^2)), beta = 45 - psi/2 in the paper's "
+    "frame",
+    "[strain][dilation]") {
   const double g = 0.01, dv = 0.001;
   const double psi = std::asin(dv / std::hypot(dv, g)) * 180.0 / std::numbers::pi;
   const DilationEstimate paper = dilation_of({0.0, dv, 0.5 * g}, BetaFrom::minus_x);
@@ -404,8 +425,8 @@ TEST_CASE("psi and beta of simple shear with dilation: psi = asin(dv / sqrt(dv^2
   CHECK(paper.psi_deg > 0.0);  // dilation
   CHECK_THAT(paper.beta_deg, WithinAbs(45.0 - psi / 2.0, 1e-10));
   CHECK_THAT(dilation_of({0.0, dv, 0.5 * g}).beta_deg, WithinAbs(psi / 2.0 - 45.0, 1e-10));  // from +x
-  CHECK(dilation_of({0.0, -dv, 0.5 * g}).psi_deg < 0.0);  // contraction
-  CHECK(dilation_of({1e-3, 1e-3, 0.0}).psi_deg == 90.0);   // no zero-extension direction: clamped
+  CHECK(dilation_of({0.0, -dv, 0.5 * g}).psi_deg < 0.0);                                     // contraction
+  CHECK(dilation_of({1e-3, 1e-3, 0.0}).psi_deg == 90.0);  // no zero-extension direction: clamped
   CHECK(std::isnan(dilation_of({}).psi_deg));
 
   // The same from particles: the lower boundary moved towards -x, the sample dilating,
@@ -438,7 +459,8 @@ std::string as_csv(const Assembly& a) {
 }
 std::string as_dump(const Assembly& a, const std::string& rotation = "c_rot") {
   std::string t = "ITEM: TIMESTEP\n1000\nITEM: NUMBER OF ATOMS\n" + std::to_string(a.size()) +
-                  "\nITEM: BOX BOUNDS pp pp pp\n-1 1\n-1 1\n-0.5 0.5\nITEM: ATOMS id type radius x y z " + rotation + " vx\n";
+                  "\nITEM: BOX BOUNDS pp pp pp\n-1 1\n-1 1\n-0.5 0.5\nITEM: ATOMS id type radius x y z " + rotation +
+                  " vx\n";
   for (std::size_t j = a.size(); j-- > 0;) {
     io::append_number(t, a.id[j]);
     t += " 1 ";
@@ -452,8 +474,14 @@ std::string as_dump(const Assembly& a, const std::string& rotation = "c_rot") {
 
 TEST_CASE("A LAMMPS dump and a snapshot CSV of the same particles give identical fields", "[strain][io]") {
   const Assembly a = lattice_packing(30, 20, 13);
-  const Assembly b = moved(affinely(a, {2e-3, 1e-3, -3e-3, 0.5e-3}), [](double x, double y) { return std::array{x, y}; }, 0.01);
-  const io::SnapshotFile ref_csv = io::parse_snapshot_csv(as_csv(a), "a.csv"), cur_csv = io::parse_snapshot_csv(as_csv(b), "b.csv");
+  const Assembly b = moved(
+      affinely(a, {2e-3, 1e-3, -3e-3, 0.5e-3}),
+      [](double x, double y) {
+        return std::array{x, y};
+      },
+      0.01);
+  const io::SnapshotFile ref_csv = io::parse_snapshot_csv(as_csv(a), "a.csv"),
+                         cur_csv = io::parse_snapshot_csv(as_csv(b), "b.csv");
   const io::SnapshotFile ref_lmp = io::parse_lammps_dump(as_dump(a), "a.dump", {"c_rot", {}});
   const io::SnapshotFile cur_lmp = io::parse_lammps_dump(as_dump(b), "b.dump", {"c_rot", {}});
   CHECK(ref_lmp.snapshot.step == 1000);
@@ -475,7 +503,8 @@ TEST_CASE("The grid CSV has the contract's columns and one row per point; the .v
           "[strain][io]") {
   const Assembly a = lattice_packing(12, 8, 2);
   const Particles p = a.view();
-  const StrainField f = compute_strain<GreenStrain>(p, affinely(a, {1e-3, 0, 0, 0}).view(), grid_over(p, RelativeSpacing{}));
+  const StrainField f =
+      compute_strain<GreenStrain>(p, affinely(a, {1e-3, 0, 0, 0}).view(), grid_over(p, RelativeSpacing{}));
   REQUIRE(f.count_inside() < f.size());  // some points masked: NaN in the CSV, 0 in the .vti
   const std::string csv = io::grid_csv_text(f);
   CHECK(csv.rfind("x,y,owner,ux,uy,exx,eyy,exy,gamma_max,e_vol,", 0) == 0);
@@ -494,10 +523,12 @@ TEST_CASE("The grid CSV has the contract's columns and one row per point; the .v
 
 TEST_CASE("A LAMMPS dump may give scaled positions, diameters, a TIME item, several frames by timestep, or no rotation",
           "[strain][io]") {
-  const std::string frame0 = "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp pp\n0 2\n-1 1\n0 1\n"
-                             "ITEM: ATOMS id xs ys diameter\n1 0.25 0.5 0.2\n2 0.75 0.5 0.4\n";
-  const std::string frame1 = "ITEM: TIME\n0.5\nITEM: TIMESTEP\n10\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp pp\n"
-                             "0 2\n-1 1\n0 1\nITEM: ATOMS id xs ys diameter\n1 0.5 0.5 0.2\n";
+  const std::string frame0 =
+      "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp pp\n0 2\n-1 1\n0 1\n"
+      "ITEM: ATOMS id xs ys diameter\n1 0.25 0.5 0.2\n2 0.75 0.5 0.4\n";
+  const std::string frame1 =
+      "ITEM: TIME\n0.5\nITEM: TIMESTEP\n10\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp pp\n"
+      "0 2\n-1 1\n0 1\nITEM: ATOMS id xs ys diameter\n1 0.5 0.5 0.2\n";
   const io::SnapshotFile s = io::parse_lammps_dump(frame0, "d", {"none", {}});
   REQUIRE(s.snapshot.size() == 2);
   CHECK(s.snapshot.x[0] == 0.5);
@@ -517,8 +548,9 @@ struct BadSnapshot {
   std::vector<std::string> fragments;
 };
 const std::string csv_head = "id,x,y,radius,rotation\n";
-const std::string dump_head = "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\n"
-                              "ITEM: ATOMS id x y radius rot\n";  // lines 1-9
+const std::string dump_head =
+    "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\n"
+    "ITEM: ATOMS id x y radius rot\n";  // lines 1-9
 }  // namespace
 
 TEST_CASE("The readers reject each kind of bad snapshot, naming the file, the line and the column", "[strain][io]") {
@@ -530,33 +562,47 @@ TEST_CASE("The readers reject each kind of bad snapshot, naming the file, the li
       {"CSV: not a number", csv_head + "1,0,abc,1,0\n", {"s:2: column y: not a number: \"abc\""}},
       {"CSV: NaN", csv_head + "1,0,0,1,nan\n", {"s:2: column rotation: must be finite, got nan"}},
       {"CSV: infinity", csv_head + "1,inf,0,1,0\n", {"s:2: column x: must be finite, got inf"}},
-      {"CSV: non-positive radius", csv_head + "1,0,0,1,0\n\n2,0,0,0,0\n", {"s:4: column radius: must be positive, got 0"}},
+      {"CSV: non-positive radius",
+       csv_head + "1,0,0,1,0\n\n2,0,0,0,0\n",
+       {"s:4: column radius: must be positive, got 0"}},
       {"CSV: negative radius", csv_head + "1,0,0,-1e-3,0\n", {"s:2: column radius: must be positive, got -1e-3"}},
       {"CSV: non-integer id", csv_head + "1.5,0,0,1,0\n", {"s:2: column id: expected an integer, got \"1.5\""}},
       {"CSV: duplicate id", csv_head + "4,0,0,1,0\n4,1,0,1,0\n", {"s:3: column id: duplicate id 4 (first on line 2)"}},
       {"dump: no TIMESTEP", "ITEM: NUMBER OF ATOMS\n1\n", {"s:1: expected ITEM: TIMESTEP"}},
       {"dump: not an ITEM", "ITEM: TIMESTEP\n1\nhello\n", {"s:3: expected ITEM: NUMBER OF ATOMS"}},
       {"dump: bad timestep", "ITEM: TIMESTEP\none\n", {"s:2: ITEM: TIMESTEP: expected an integer, got \"one\""}},
-      {"dump: bad atom count", "ITEM: TIMESTEP\n1\nITEM: NUMBER OF ATOMS\n-2\n", {"s:4: ITEM: NUMBER OF ATOMS: must not be negative"}},
-      {"dump: bad box", "ITEM: TIMESTEP\n1\nITEM: NUMBER OF ATOMS\n0\nITEM: BOX BOUNDS pp pp pp\n0 1\n0\n",
+      {"dump: bad atom count",
+       "ITEM: TIMESTEP\n1\nITEM: NUMBER OF ATOMS\n-2\n",
+       {"s:4: ITEM: NUMBER OF ATOMS: must not be negative"}},
+      {"dump: bad box",
+       "ITEM: TIMESTEP\n1\nITEM: NUMBER OF ATOMS\n0\nITEM: BOX BOUNDS pp pp pp\n0 1\n0\n",
        {"s:7: ITEM: BOX BOUNDS: expected 2 numbers, got 1"}},
-      {"dump: missing rotation column", "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ATOMS\n0\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\n"
-                                        "ITEM: ATOMS id x y radius\n",
+      {"dump: missing rotation column",
+       "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ATOMS\n0\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\n"
+       "ITEM: ATOMS id x y radius\n",
        {"s:9: column rot: missing from ITEM: ATOMS (columns: id x y radius)", "--rotation-column"}},
-      {"dump: missing position", "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ATOMS\n0\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\n"
-                                 "ITEM: ATOMS id x radius rot\n",
+      {"dump: missing position",
+       "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ATOMS\n0\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\n"
+       "ITEM: ATOMS id x radius rot\n",
        {"s:9: column y: missing from ITEM: ATOMS"}},
       {"dump: too few atoms", dump_head + "1 0 0 1 0\n", {"s:10: end of file after 1 of the 2 atoms"}},
-      {"dump: wrong field count", dump_head + "1 0 0 1 0\n2 0 0 1\n", {"s:11: expected 5 fields as in ITEM: ATOMS (line 9), got 4"}},
+      {"dump: wrong field count",
+       dump_head + "1 0 0 1 0\n2 0 0 1\n",
+       {"s:11: expected 5 fields as in ITEM: ATOMS (line 9), got 4"}},
       {"dump: NaN", dump_head + "1 0 0 1 0\n2 0 nan 1 0\n", {"s:11: column y: must be finite, got nan"}},
-      {"dump: non-positive radius", dump_head + "1 0 0 1 0\n2 0 0 -1 0\n", {"s:11: column radius: must be positive, got -1"}},
-      {"dump: duplicate id", dump_head + "1 0 0 1 0\n1 0 0 1 0\n", {"s:11: column id: duplicate id 1 (first on line 10)"}},
+      {"dump: non-positive radius",
+       dump_head + "1 0 0 1 0\n2 0 0 -1 0\n",
+       {"s:11: column radius: must be positive, got -1"}},
+      {"dump: duplicate id",
+       dump_head + "1 0 0 1 0\n1 0 0 1 0\n",
+       {"s:11: column id: duplicate id 1 (first on line 10)"}},
       {"dump: two frames", dump_head + "1 0 0 1 0\n2 0 0 1 0\n" + dump_head, {"s:12: a second frame begins here"}},
   }));
   INFO(c.what);
   std::string message;
   try {
-    (void)(c.text.starts_with("ITEM") ? io::parse_lammps_dump(c.text, "s", {"rot", {}}) : io::parse_snapshot_csv(c.text, "s"));
+    (void)(c.text.starts_with("ITEM") ? io::parse_lammps_dump(c.text, "s", {"rot", {}})
+                                      : io::parse_snapshot_csv(c.text, "s"));
     FAIL("accepted: " << c.what);
   } catch (const InputError& e) {
     message = e.what();
@@ -570,10 +616,12 @@ TEST_CASE("A reference particle missing from the current snapshot is an error na
   const io::SnapshotFile ref = io::parse_snapshot_csv(csv_head + "1,0,0,1,0\n2,1,0,1,0\n3,2,0,1,0\n", "ref.csv");
   const io::SnapshotFile cur = io::parse_snapshot_csv(csv_head + "3,2,0,1,0\n1,0,0,1,0\n9,5,5,1,0\n", "cur.csv");
   CHECK_THROWS_WITH(io::aligned_to(ref, cur), Contains("ref.csv:3: column id: particle 2 is missing from cur.csv"));
-  const io::SnapshotFile extra = io::parse_snapshot_csv(csv_head + "3,2,0,1,0\n9,5,5,1,0\n2,1,0,1,0\n1,0,0,1,0\n", "cur.csv");
+  const io::SnapshotFile extra =
+      io::parse_snapshot_csv(csv_head + "3,2,0,1,0\n9,5,5,1,0\n2,1,0,1,0\n1,0,0,1,0\n", "cur.csv");
   const io::Snapshot aligned = io::aligned_to(ref, extra);  // extra particles are left out
   CHECK(aligned.id == std::vector<std::int64_t>{1, 2, 3});
   CHECK_THROWS_WITH(motion_between(particles_of(ref.snapshot), particles_of(cur.snapshot)),
                     Contains("particle id 2 of the reference configuration is missing"));
-  CHECK_THROWS_WITH(io::read_snapshot("/nonexistent/snap.csv"), Contains("/nonexistent/snap.csv: cannot read the snapshot: no such file"));
+  CHECK_THROWS_WITH(io::read_snapshot("/nonexistent/snap.csv"),
+                    Contains("/nonexistent/snap.csv: cannot read the snapshot: no such file"));
 }

@@ -42,7 +42,8 @@ void add_random_packing(World<Model>& w, int nx, int ny, double r_min, double r_
       const double x = i * spacing + jitter * (u(rng) - 0.5);
       const double y = j * spacing + jitter * (u(rng) - 0.5);
       const std::int32_t material = material_1_every > 0 && id % material_1_every == 0 ? 1 : 0;
-      w.add_particle(id++, x, y, r, material, v_max * (2 * u(rng) - 1), v_max * (2 * u(rng) - 1), w_max * (2 * u(rng) - 1));
+      w.add_particle(id++, x, y, r, material, v_max * (2 * u(rng) - 1), v_max * (2 * u(rng) - 1),
+                     w_max * (2 * u(rng) - 1));
     }
 }
 

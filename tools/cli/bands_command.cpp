@@ -23,6 +23,7 @@
 #include <system_error>
 #include <vector>
 
+#include "figures.hpp"
 #include "interphase/core/analysis/band_orientation.hpp"
 #include "interphase/core/analysis/shear_band.hpp"
 #include "interphase/core/error.hpp"
@@ -31,7 +32,6 @@
 #include "interphase/core/io/snapshot_reader.hpp"
 #include "interphase/core/strain/strain.hpp"
 #include "interphase/core/version.hpp"
-#include "figures.hpp"
 #include "option_number.hpp"
 #include "run_layout.hpp"
 
@@ -84,7 +84,8 @@ Table read_table(const fs::path& path, const std::string& what, const std::vecto
   Table t{path, columns, {}, {}};
   io::detail::Lines lines(text);
   std::string_view row;
-  if (!lines.next_nonblank(row)) fail(path, 1, "", "empty file: expected a header row naming " + columns.front() + ", ...");
+  if (!lines.next_nonblank(row))
+    fail(path, 1, "", "empty file: expected a header row naming " + columns.front() + ", ...");
   std::vector<std::string_view> fields;
   io::detail::split(row, ',', fields);
   const std::size_t header_line = lines.number(), width = fields.size();
@@ -105,7 +106,8 @@ Table read_table(const fs::path& path, const std::string& what, const std::vecto
       double v = 0.0;
       if (!io::detail::parse(fields[at[c]], v))
         fail(path, lines.number(), columns[c], "not a number: \"" + std::string(fields[at[c]]) + "\"");
-      if (!std::isfinite(v)) fail(path, lines.number(), columns[c], "must be finite, got " + std::string(fields[at[c]]));
+      if (!std::isfinite(v))
+        fail(path, lines.number(), columns[c], "must be finite, got " + std::string(fields[at[c]]));
       values.push_back(v);
     }
     t.rows.push_back(std::move(values));
@@ -151,10 +153,9 @@ double number(const json& j, const fs::path& file, const std::string& key) {
   return *v;
 }
 
-
 struct SnapshotAt {
-  double u_mm;            ///< shear displacement
-  std::string label;      ///< "0.50", or "final"
+  double u_mm;        ///< shear displacement
+  std::string label;  ///< "0.50", or "final"
   io::SnapshotFile file;
 };
 
@@ -164,7 +165,7 @@ struct Run {
   json summary;
   an::BandFrame frame;
   double peak_ratio = 0.0, peak_mm = 0.0;
-  std::string peak_key;  ///< the summary key the peak came from
+  std::string peak_key;                        ///< the summary key the peak came from
   std::vector<std::array<double, 2>> surface;  ///< the rough section's profile at rest (m); may be empty
   Table columns;
   io::SnapshotFile start;
@@ -192,11 +193,13 @@ Run read_run(const fs::path& dir) {
   const bool first = first_peak != nullptr && first_peak->is_number();
   r.peak_key = first ? "first_peak_stress_ratio" : "peak_stress_ratio";
   r.peak_ratio = number(r.summary, summary, r.peak_key);
-  r.peak_mm = number(r.summary, summary, first ? "shear_displacement_at_first_peak_mm" : "shear_displacement_at_peak_mm");
+  r.peak_mm =
+      number(r.summary, summary, first ? "shear_displacement_at_first_peak_mm" : "shear_displacement_at_peak_mm");
 
   if (fs::exists(dir / "surface.csv")) {
     const Table s = read_table(dir / "surface.csv", "surface profile", {"x_m", "y_m"});
-    if (s.rows.size() < 2) fail(s.file, 0, "", "a profile needs at least 2 points, got " + std::to_string(s.rows.size()));
+    if (s.rows.size() < 2)
+      fail(s.file, 0, "", "a profile needs at least 2 points, got " + std::to_string(s.rows.size()));
     for (const auto& row : s.rows) r.surface.push_back({row[0], row[1]});
   }
   const auto length = optional_number(r.summary, summary, "box.length_m");
@@ -209,9 +212,11 @@ Run read_run(const fs::path& dir) {
     for (const auto& p : r.surface) f.rough_x0 = std::min(f.rough_x0, p[0]), f.rough_x1 = std::max(f.rough_x1, p[0]);
   } else {
     fail(summary, 0, "",
-         "key box: missing (box.length_m and box.dead_zone_m), and no surface.csv beside it: the rough section is unknown");
+         "key box: missing (box.length_m and box.dead_zone_m), and no surface.csv beside it: the rough section is "
+         "unknown");
   }
-  if (!(f.rough_x1 > f.rough_x0)) fail(summary, 0, "", "the dead zones leave no rough section (box.length_m, box.dead_zone_m)");
+  if (!(f.rough_x1 > f.rough_x0))
+    fail(summary, 0, "", "the dead zones leave no rough section (box.length_m, box.dead_zone_m)");
   if (const auto top = optional_number(r.summary, summary, "surface_top_m")) {
     f.surface_top = *top;
   } else if (!r.surface.empty()) {
@@ -258,11 +263,13 @@ Run read_run(const fs::path& dir) {
     r.snapshots.push_back({u, label, io::read_snapshot(p)});
   }
   for (const double u : listed)
-    if (std::none_of(r.snapshots.begin(), r.snapshots.end(), [&](const SnapshotAt& s) { return std::abs(s.u_mm - u) < same_mm; }))
+    if (std::none_of(r.snapshots.begin(), r.snapshots.end(),
+                     [&](const SnapshotAt& s) { return std::abs(s.u_mm - u) < same_mm; }))
       fail(snaps / snapshot_file_name(u), 0, "",
            "cannot read the snapshot: no such file (summary.json lists " + mm_label(u) + " mm)");
   if (r.snapshots.empty()) fail(snaps, 0, "", "no shear snapshots (shear-U.UUmm.csv) in the directory");
-  std::sort(r.snapshots.begin(), r.snapshots.end(), [](const SnapshotAt& a, const SnapshotAt& b) { return a.u_mm < b.u_mm; });
+  std::sort(r.snapshots.begin(), r.snapshots.end(),
+            [](const SnapshotAt& a, const SnapshotAt& b) { return a.u_mm < b.u_mm; });
   if (fs::exists(snaps / "final.csv")) r.final = SnapshotAt{nan, "final", io::read_snapshot(snaps / "final.csv")};
   return r;
 }
@@ -427,7 +434,8 @@ std::string csv_number(double v) {
 std::string closest(const TableRow& r) {
   if (!r.observed->found || !r.theory->theory) return "";
   const auto& t = *r.theory->theory;
-  const std::array<std::pair<const char*, double>, 4> all{{{"Mohr-Coulomb", t.theta_C}, {"Roscoe", t.theta_R}, {"Vardoulakis", t.theta_V}, {"Arthur", t.theta_A}}};
+  const std::array<std::pair<const char*, double>, 4> all{
+      {{"Mohr-Coulomb", t.theta_C}, {"Roscoe", t.theta_R}, {"Vardoulakis", t.theta_V}, {"Arthur", t.theta_A}}};
   const auto best = std::min_element(all.begin(), all.end(), [&](const auto& a, const auto& b) {
     return std::abs(a.second - r.observed->theta_deg) < std::abs(b.second - r.observed->theta_deg);
   });
@@ -437,13 +445,16 @@ std::string closest(const TableRow& r) {
 double theta_of(const an::RegionTheory& t, double an::BandOrientations::*m) { return t.theory ? (*t.theory).*m : nan; }
 
 std::string orientations_csv(const std::vector<TableRow>& rows) {
-  std::string s = "table,band,region,snapshot_mm,theta_b_deg,phi_p_deg,psi_p_deg,beta_deg,theta_C_deg,theta_R_deg,theta_V_deg,theta_A_deg,closest\n";
+  std::string s =
+      "table,band,region,snapshot_mm,theta_b_deg,phi_p_deg,psi_p_deg,beta_deg,theta_C_deg,theta_R_deg,theta_V_deg,"
+      "theta_A_deg,closest\n";
   for (const auto& r : rows) {
     s += r.table + "," + r.band + "," + r.region_id + "," + csv_number(r.snapshot_mm) + "," +
          csv_number(r.observed->found ? r.observed->theta_deg : nan);
-    for (const double v : {r.theory->phi_deg, r.theory->dilation.psi_deg, r.theory->dilation.beta_deg, theta_of(*r.theory, &an::BandOrientations::theta_C),
-                           theta_of(*r.theory, &an::BandOrientations::theta_R), theta_of(*r.theory, &an::BandOrientations::theta_V),
-                           theta_of(*r.theory, &an::BandOrientations::theta_A)})
+    for (const double v :
+         {r.theory->phi_deg, r.theory->dilation.psi_deg, r.theory->dilation.beta_deg,
+          theta_of(*r.theory, &an::BandOrientations::theta_C), theta_of(*r.theory, &an::BandOrientations::theta_R),
+          theta_of(*r.theory, &an::BandOrientations::theta_V), theta_of(*r.theory, &an::BandOrientations::theta_A)})
       s += ',', s += csv_number(v);
     s += ',', s += closest(r), s += '\n';
   }
@@ -453,23 +464,28 @@ std::string orientations_csv(const std::vector<TableRow>& rows) {
 std::string orientations_md(const std::vector<TableRow>& rows, const Run& run, double lo_mm, double hi_mm) {
   std::ostringstream s;
   s << "# Shear band orientations of " << run.dir.string() << "\n\n"
-    << "Observed orientations theta_b from the principal axes of the strain field at " << fixed(rows.front().snapshot_mm, 2)
-    << " mm (the snapshot nearest the peak, " << fixed(run.peak_mm, 2) << " mm); theories (Eqs. 3-5 to 3-10) from phi_p = atan("
-    << fixed(run.peak_ratio, 3) << ") and the strain increment from " << fixed(lo_mm, 2) << " to " << fixed(hi_mm, 2)
-    << " mm averaged over each sampling region. Degrees from the horizontal, positive rising towards -x (the direction the lower "
+    << "Observed orientations theta_b from the principal axes of the strain field at "
+    << fixed(rows.front().snapshot_mm, 2) << " mm (the snapshot nearest the peak, " << fixed(run.peak_mm, 2)
+    << " mm); theories (Eqs. 3-5 to 3-10) from phi_p = atan(" << fixed(run.peak_ratio, 3)
+    << ") and the strain increment from " << fixed(lo_mm, 2) << " to " << fixed(hi_mm, 2)
+    << " mm averaged over each sampling region. Degrees from the horizontal, positive rising towards -x (the direction "
+       "the lower "
        "boundary moves), as in `interphase orient`; cf. the paper's Tables 3.2 (S2) and 3.3 (right end).\n\n"
     << "| Band | Region | theta_b | phi_p | psi_p | beta | theta_C | theta_R | theta_V | theta_A | closest |\n"
     << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
   for (const auto& r : rows) {
     const auto& t = *r.theory;
-    s << "| " << r.band << " | " << r.region << " | " << fixed(r.observed->found ? r.observed->theta_deg : nan) << " | " << fixed(t.phi_deg)
-      << " | " << fixed(t.dilation.psi_deg) << " | " << fixed(t.dilation.beta_deg) << " | " << fixed(theta_of(t, &an::BandOrientations::theta_C))
-      << " | " << fixed(theta_of(t, &an::BandOrientations::theta_R)) << " | " << fixed(theta_of(t, &an::BandOrientations::theta_V)) << " | "
+    s << "| " << r.band << " | " << r.region << " | " << fixed(r.observed->found ? r.observed->theta_deg : nan) << " | "
+      << fixed(t.phi_deg) << " | " << fixed(t.dilation.psi_deg) << " | " << fixed(t.dilation.beta_deg) << " | "
+      << fixed(theta_of(t, &an::BandOrientations::theta_C)) << " | "
+      << fixed(theta_of(t, &an::BandOrientations::theta_R)) << " | "
+      << fixed(theta_of(t, &an::BandOrientations::theta_V)) << " | "
       << fixed(theta_of(t, &an::BandOrientations::theta_A)) << " | " << closest(r) << " |\n";
   }
   bool notes = false;
   for (const auto& r : rows) {
-    const std::string why = !r.observed->found ? "no observed band: " + r.observed->reason : (r.theory->theory ? "" : "no theory: " + r.theory->reason);
+    const std::string why = !r.observed->found ? "no observed band: " + r.observed->reason
+                                               : (r.theory->theory ? "" : "no theory: " + r.theory->reason);
     if (why.empty()) continue;
     if (!notes) s << "\n";
     notes = true;
@@ -481,20 +497,26 @@ std::string orientations_md(const std::vector<TableRow>& rows, const Run& run, d
 }  // namespace
 
 CLI::App* add_bands_command(CLI::App& app, BandsArgs& args) {
-  CLI::App* cmd = app.add_subcommand(
-      "bands",
-      "Shear band measures of a finished interface shear run: thickness from a particle column and from the strain field, the "
-      "mound, S2 and end rupture band orientations against the Mohr-Coulomb, Roscoe, Vardoulakis and Arthur solutions; writes "
-      "RUNDIR/bands.json, orientations.csv, orientations.md, strain/*.csv, figures/bands-*.png and shear_band_thickness_d50 in "
-      "summary.json");
-  cmd->add_option("RUNDIR", args.run_dir, "Output directory of `interphase run` for an interface shear scene")->required();
+  CLI::App* cmd = app.add_subcommand("bands",
+                                     "Shear band measures of a finished interface shear run: thickness from a particle "
+                                     "column and from the strain field, the "
+                                     "mound, S2 and end rupture band orientations against the Mohr-Coulomb, Roscoe, "
+                                     "Vardoulakis and Arthur solutions; writes "
+                                     "RUNDIR/bands.json, orientations.csv, orientations.md, strain/*.csv, "
+                                     "figures/bands-*.png and shear_band_thickness_d50 in "
+                                     "summary.json");
+  cmd->add_option("RUNDIR", args.run_dir, "Output directory of `interphase run` for an interface shear scene")
+      ->required();
   cmd->add_option("--column", args.column, "Particle column of the displacement profile, 1 to 16 from the left")
       ->check(CLI::Range(1, std::numeric_limits<int>::max()))
       ->capture_default_str();
-  cmd->add_option("--spacing", args.spacing, "Strain grid spacing and column bin width, in D50")->type_name("D50S")->capture_default_str();
-  cmd->add_option("--snapshot", args.snapshot,
-                  "Shear displacement (mm) of the snapshot for the thickness; default: the first at or beyond twice the peak "
-                  "displacement (the paper's 2 mm for a peak at 1 mm), else the last")
+  cmd->add_option("--spacing", args.spacing, "Strain grid spacing and column bin width, in D50")
+      ->type_name("D50S")
+      ->capture_default_str();
+  cmd->add_option(
+         "--snapshot", args.snapshot,
+         "Shear displacement (mm) of the snapshot for the thickness; default: the first at or beyond twice the peak "
+         "displacement (the paper's 2 mm for a peak at 1 mm), else the last")
       ->type_name("MM");
   cmd->add_flag("--no-plots", args.no_plots, "Do not draw the figures");
   return cmd;
@@ -523,7 +545,9 @@ int run_bands(const BandsArgs& args, std::ostream& out) {
   // Which snapshots serve which measure.
   const auto& snaps = run.snapshots;
   const auto nearest = [&](double u) {
-    return std::min_element(snaps.begin(), snaps.end(), [&](const SnapshotAt& a, const SnapshotAt& b) { return std::abs(a.u_mm - u) < std::abs(b.u_mm - u); }) -
+    return std::min_element(
+               snaps.begin(), snaps.end(),
+               [&](const SnapshotAt& a, const SnapshotAt& b) { return std::abs(a.u_mm - u) < std::abs(b.u_mm - u); }) -
            snaps.begin();
   };
   const std::size_t at_peak = static_cast<std::size_t>(nearest(run.peak_mm));
@@ -536,7 +560,8 @@ int run_bands(const BandsArgs& args, std::ostream& out) {
         if (!list.empty()) list += ", ";
         list += s.label;
       }
-      throw InputError("--snapshot: no snapshot at " + args.snapshot + " mm in " + (dir / "snapshots").string() + " (snapshots: " + list + " mm)");
+      throw InputError("--snapshot: no snapshot at " + args.snapshot + " mm in " + (dir / "snapshots").string() +
+                       " (snapshots: " + list + " mm)");
     }
   } else {
     for (std::size_t k = 0; k < snaps.size(); ++k)
@@ -560,7 +585,9 @@ int run_bands(const BandsArgs& args, std::ostream& out) {
   for (const auto& s : snaps) {
     SnapshotBands b{&s, total_strain(run, s, grid), {}, {}, {}, {}, {}, {}};
     b.column = an::column_band(column_at(run.columns, args.column, s.u_mm), -s.u_mm * mm, frame, spacing_d50);
-    if (b.column.bins.empty()) b.column.edges.reason = "columns.csv has no rows for column " + std::to_string(args.column) + " at " + s.label + " mm";
+    if (b.column.bins.empty())
+      b.column.edges.reason =
+          "columns.csv has no rows for column " + std::to_string(args.column) + " at " + s.label + " mm";
     b.strain = an::strain_band(b.fields.nearest, frame);
     b.mound = an::mound_of(b.fields.nearest, b.strain, frame);
     b.s2 = an::s2_orientation(b.fields.nearest, b.strain, frame);
@@ -574,7 +601,8 @@ int run_bands(const BandsArgs& args, std::ostream& out) {
   // Theory inputs: the small-strain increment between the snapshots bracketing the peak, over
   // the configuration at the first of them, where the surface has moved left by lo_mm.
   const io::SnapshotFile& from = hi == 0 ? run.start : snaps[hi - 1].file;
-  const io::Snapshot from_aligned = io::aligned_to(run.start, from), to_aligned = io::aligned_to(run.start, snaps[hi].file);
+  const io::Snapshot from_aligned = io::aligned_to(run.start, from),
+                     to_aligned = io::aligned_to(run.start, snaps[hi].file);
   const strain::Particles p = strain::particles_of(from_aligned), q = strain::particles_of(to_aligned);
   const double shift = -lo_mm * mm;
   const strain::Grid inc_grid = strain::grid_over(strain::extent_of(p), h, h);
@@ -590,8 +618,10 @@ int run_bands(const BandsArgs& args, std::ostream& out) {
   const SnapshotBands& thick = bands[for_thickness];
   const std::vector<TableRow> rows{
       {"S2", "lower_half", "lower half of the box over the rough section", "3.2", peak.at->u_mm, &peak.s2, &lower},
-      {"S1 right end", "right_third", "right third of the rough section, half the box height", "3.3", peak.at->u_mm, &peak.right.band, &right},
-      {"S1 left end", "left_third", "left third of the rough section, half the box height", "", peak.at->u_mm, &peak.left.band, &left}};
+      {"S1 right end", "right_third", "right third of the rough section, half the box height", "3.3", peak.at->u_mm,
+       &peak.right.band, &right},
+      {"S1 left end", "left_third", "left third of the rough section, half the box height", "", peak.at->u_mm,
+       &peak.left.band, &left}};
 
   // bands.json
   const auto strain_name = [](const std::string& method, const std::string& label) {
@@ -602,18 +632,27 @@ int run_bands(const BandsArgs& args, std::ostream& out) {
   j["interphase_version"] = version_string;
   j["run"] = dir.string();
   j["units"] =
-      "lengths in D50, heights above the top of the rough surface; angles in degrees from the horizontal, positive rising towards -x "
+      "lengths in D50, heights above the top of the rough surface; angles in degrees from the horizontal, positive "
+      "rising towards -x "
       "(the direction the lower boundary moves), as in interphase orient";
   j["definitions"] = {
       {"profile_thickness", "column " + std::to_string(args.column) +
-                                ": v = ux / boundary displacement in bins of the spacing from the surface top; g = -dv/dz filtered [1 2 1]/4; "
-                                "upper edge where g falls (for 3 samples) below far + 0.5 (band - far), far = median over the upper half, band = "
+                                ": v = ux / boundary displacement in bins of the spacing from the surface top; g = "
+                                "-dv/dz filtered [1 2 1]/4; "
+                                "upper edge where g falls (for 3 samples) below far + 0.5 (band - far), far = median "
+                                "over the upper half, band = "
                                 "median over the band"},
-      {"strain_thickness", "gamma_max (Green, nearest method) averaged along grid rows over the rough section, inside points only; the same rule"},
-      {"mound", "highest point of the zone of 3x3-smoothed gamma_max >= far + 0.25 (band - far) connected to the surface"},
-      {"orientation", "principal axis of gamma-weighted second moments; S2: band-level zone touching the surface; rupture bands: largest "
-                      "zone above S2 in the end third at the window's half maximum"},
-      {"theory", "phi_p = atan(peak stress ratio); psi_p, beta (from -x) of the mean small-strain increment over each region"}};
+      {"strain_thickness",
+       "gamma_max (Green, nearest method) averaged along grid rows over the rough section, inside points only; the "
+       "same rule"},
+      {"mound",
+       "highest point of the zone of 3x3-smoothed gamma_max >= far + 0.25 (band - far) connected to the surface"},
+      {"orientation",
+       "principal axis of gamma-weighted second moments; S2: band-level zone touching the surface; rupture bands: "
+       "largest "
+       "zone above S2 in the end third at the window's half maximum"},
+      {"theory",
+       "phi_p = atan(peak stress ratio); psi_p, beta (from -x) of the mean small-strain increment over each region"}};
   j["d50_m"] = frame.d50;
   j["surface_top_m"] = frame.surface_top;
   j["rough_section_m"] = {frame.rough_x0, frame.rough_x1};
@@ -634,18 +673,16 @@ int run_bands(const BandsArgs& args, std::ostream& out) {
                        {"rupture_left", axis_json(peak.left.band)},
                        {"window_right", axis_json(peak.right.window)},
                        {"window_left", axis_json(peak.left.window)}};
-  j["theory"] = {{"phi_p_deg", number_or_null(phi)},
-                 {"increment_mm", {lo_mm, hi_mm}},
-                 {"increment_grid", increment_name},
-                 {"lower_half", theory_json(lower)},
-                 {"right_third", theory_json(right)},
-                 {"left_third", theory_json(left)}};
+  j["theory"] = {{"phi_p_deg", number_or_null(phi)},  {"increment_mm", {lo_mm, hi_mm}},
+                 {"increment_grid", increment_name},  {"lower_half", theory_json(lower)},
+                 {"right_third", theory_json(right)}, {"left_third", theory_json(left)}};
   json per = json::array();
   for (const auto& b : bands) {
     json s;
     s["snapshot_mm"] = b.at->u_mm;
     s["label"] = b.at->label;
-    s["strain_grids"] = {{"nearest", strain_name("nearest", b.at->label)}, {"osullivan", strain_name("osullivan", b.at->label)}};
+    s["strain_grids"] = {{"nearest", strain_name("nearest", b.at->label)},
+                         {"osullivan", strain_name("osullivan", b.at->label)}};
     s["profile"] = column_json(b.column);
     s["strain"] = strain_json(b.strain);
     s["mound"] = mound_json(b.mound, frame);
@@ -659,14 +696,16 @@ int run_bands(const BandsArgs& args, std::ostream& out) {
   // Everything is read and computed: write.
   fs::create_directories(dir / "strain");
   for (const auto& b : bands) {
-    for (const auto& [method, field] : {std::pair{"nearest", &b.fields.nearest}, std::pair{"osullivan", &b.fields.osullivan}}) {
+    for (const auto& [method, field] :
+         {std::pair{"nearest", &b.fields.nearest}, std::pair{"osullivan", &b.fields.osullivan}}) {
       const fs::path csv = dir / strain_name(method, b.at->label);
       io::write_grid_csv(csv, *field);
       io::write_grid_vti(io::vti_beside(csv), *field);
     }
   }
   if (final_fields)
-    for (const auto& [method, field] : {std::pair{"nearest", &final_fields->nearest}, std::pair{"osullivan", &final_fields->osullivan}}) {
+    for (const auto& [method, field] :
+         {std::pair{"nearest", &final_fields->nearest}, std::pair{"osullivan", &final_fields->osullivan}}) {
       const fs::path csv = dir / strain_name(method, "final");
       io::write_grid_csv(csv, *field);
       io::write_grid_vti(io::vti_beside(csv), *field);
@@ -680,14 +719,15 @@ int run_bands(const BandsArgs& args, std::ostream& out) {
   summary["shear_band_thickness_d50"] = number_or_null(thick.column.thickness_d50());
   io::write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
 
-  out << "bands: " << dir.string() << ", column " << args.column << ", grid " << grid.nx << " x " << grid.ny << " (" << fixed(spacing_d50, 2)
-      << " D50)\n"
+  out << "bands: " << dir.string() << ", column " << args.column << ", grid " << grid.nx << " x " << grid.ny << " ("
+      << fixed(spacing_d50, 2) << " D50)\n"
       << "thickness at " << thick.at->label << " mm: " << fixed(thick.column.thickness_d50()) << " D50 from the column"
-      << (thick.column.found() ? "" : " (" + thick.column.edges.reason + ")") << ", " << fixed(thick.strain.thickness_d50())
-      << " D50 from the strain field" << (thick.strain.found() ? "" : " (" + thick.strain.edges.reason + ")") << "\n"
+      << (thick.column.found() ? "" : " (" + thick.column.edges.reason + ")") << ", "
+      << fixed(thick.strain.thickness_d50()) << " D50 from the strain field"
+      << (thick.strain.found() ? "" : " (" + thick.strain.edges.reason + ")") << "\n"
       << "mound at " << peak.at->label << " mm: " << fixed(peak.mound.height_d50) << " D50\n"
-      << "orientations at " << peak.at->label << " mm: S2 " << fixed(peak.s2.theta_deg) << ", right end " << fixed(peak.right.band.theta_deg)
-      << ", left end " << fixed(peak.left.band.theta_deg) << " degrees\n"
+      << "orientations at " << peak.at->label << " mm: S2 " << fixed(peak.s2.theta_deg) << ", right end "
+      << fixed(peak.right.band.theta_deg) << ", left end " << fixed(peak.left.band.theta_deg) << " degrees\n"
       << "wrote " << (dir / "bands.json").string() << ", orientations.csv, orientations.md, strain/ and summary.json\n";
   if (!args.no_plots) run_plot_script("bands.py", dir, out);
   return 0;

@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "bands_command.hpp"
 #include "interphase/core/error.hpp"
 #include "interphase/core/version.hpp"
 #include "interphase/kernels/kernel_isa.hpp"
-#include "bands_command.hpp"
 #include "orient_command.hpp"
 #include "run_scene.hpp"
 #include "scene_loader.hpp"
@@ -30,12 +30,10 @@ constexpr int exit_unstable = 3;
 
 int interphase_main(int argc, char** argv) {
   CLI::App app{"interphase: a 2D discrete element engine for the interface shear test", "interphase"};
-  app.set_version_flag("--version", std::string("interphase ") + version_string,
-                       "Print the version and exit");
+  app.set_version_flag("--version", std::string("interphase ") + version_string, "Print the version and exit");
   app.require_subcommand(1);
-  app.failure_message([](const CLI::App* a, const CLI::Error& e) {
-    return "interphase: error: " + CLI::FailureMessage::simple(a, e);
-  });
+  app.failure_message(
+      [](const CLI::App* a, const CLI::Error& e) { return "interphase: error: " + CLI::FailureMessage::simple(a, e); });
 
   std::string scene_file;
   std::vector<std::string> overrides;
@@ -52,9 +50,9 @@ int interphase_main(int argc, char** argv) {
       run->add_option("--resume", resume_dir, "Finish the interrupted interface shear run in DIR from its checkpoint")
           ->type_name("DIR");
   scene_opt->excludes(resume_opt);
-  CLI::Option* stop_opt =
-      run->add_option("--stop-at", stop_at_mm, "Interface shear: stop at this shear displacement (mm), writing a checkpoint")
-          ->check(CLI::PositiveNumber);
+  CLI::Option* stop_opt = run->add_option("--stop-at", stop_at_mm,
+                                          "Interface shear: stop at this shear displacement (mm), writing a checkpoint")
+                              ->check(CLI::PositiveNumber);
   run->add_flag("--no-figures", no_figures, "Do not draw DIR/figures/");
   run->add_option("--out", out_dir, "Output directory")->capture_default_str();
   run->add_option("--set", overrides, "Override one key of the scene file, e.g. time.safety=0.1")
@@ -70,8 +68,9 @@ int interphase_main(int argc, char** argv) {
                   "Run the contact kernels with at most this instruction set (default: the best available)")
       ->check(CLI::IsMember(kernel_isa_names));
   std::string status_file;
-  run->add_option("--status-file", status_file,
-                  "Interface shear: keep the run's stage and shear displacement in FILE as JSON (for sweeps and schedulers)")
+  run->add_option(
+         "--status-file", status_file,
+         "Interface shear: keep the run's stage and shear displacement in FILE as JSON (for sweeps and schedulers)")
       ->type_name("FILE");
 
   OrientArgs orient_args;
@@ -110,7 +109,8 @@ int interphase_main(int argc, char** argv) {
       }
       if (stop_opt->count() > 0) options.stop_at = 1e-3 * stop_at_mm;
       if (resume_opt->count() > 0) {
-        if (!overrides.empty()) throw InputError("--resume: --set is not allowed; the run keeps the overrides it began with");
+        if (!overrides.empty())
+          throw InputError("--resume: --set is not allowed; the run keeps the overrides it began with");
         return resume_interface_shear(resume_dir, options);
       }
       if (scene_file.empty()) throw InputError("run: a SCENE file or --resume DIR is required");

@@ -37,7 +37,8 @@ fs::path plot_directory() {
 bool run_plot_script(const std::string& name, const fs::path& run_dir, std::ostream& out) {
   const fs::path script = plot_directory() / name;
   if (!fs::exists(script)) {
-    std::cerr << "interphase: warning: figures not drawn: " << script.string() << " not found (set INTERPHASE_PLOT_DIR)\n";
+    std::cerr << "interphase: warning: figures not drawn: " << script.string()
+              << " not found (set INTERPHASE_PLOT_DIR)\n";
     return false;
   }
   const std::string command =
@@ -52,7 +53,8 @@ bool run_plot_script(const std::string& name, const fs::path& run_dir, std::ostr
   while (std::fgets(buf.data(), static_cast<int>(buf.size()), pipe) != nullptr) text += buf.data();
   const int status = ::pclose(pipe);
   if (status != 0) {
-    std::cerr << "interphase: warning: figures not drawn (" << script.filename().string() << " failed; is python3-matplotlib installed?):\n"
+    std::cerr << "interphase: warning: figures not drawn (" << script.filename().string()
+              << " failed; is python3-matplotlib installed?):\n"
               << text;
     return false;
   }

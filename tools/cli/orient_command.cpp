@@ -22,18 +22,17 @@ double parse_angle(std::string_view option, std::string_view text) {
 }  // namespace
 
 CLI::App* add_orient_command(CLI::App& app, OrientArgs& args) {
-  CLI::App* orient = app.add_subcommand(
-      "orient",
-      "Print the Mohr-Coulomb, Roscoe, Vardoulakis and Arthur shear band orientations "
-      "(Eqs. 3-5 to 3-10) as one JSON object, degrees from the horizontal");
-  orient->add_option("--phi", args.phi, "Peak friction angle phi_p, degrees, in (0, 90)")
-      ->type_name("DEG")
-      ->required();
+  CLI::App* orient =
+      app.add_subcommand("orient",
+                         "Print the Mohr-Coulomb, Roscoe, Vardoulakis and Arthur shear band orientations "
+                         "(Eqs. 3-5 to 3-10) as one JSON object, degrees from the horizontal");
+  orient->add_option("--phi", args.phi, "Peak friction angle phi_p, degrees, in (0, 90)")->type_name("DEG")->required();
   orient->add_option("--psi", args.psi, "Peak dilation angle psi_p, degrees, in (-90, phi)")
       ->type_name("DEG")
       ->required();
-  orient->add_option("--beta", args.beta,
-                     "Major principal strain increment direction from the horizontal, degrees, in [-90, 90]")
+  orient
+      ->add_option("--beta", args.beta,
+                   "Major principal strain increment direction from the horizontal, degrees, in [-90, 90]")
       ->type_name("DEG")
       ->required();
   return orient;

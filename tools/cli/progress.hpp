@@ -20,9 +20,8 @@ class Progress {
   template <class Note>
   void update(std::int64_t done, Note&& note) {
     if (!enabled_ || (done & 63) != 0) return;
-    report(static_cast<double>(done) / static_cast<double>(total_), [&] {
-      return "step " + std::to_string(done) + "/" + std::to_string(total_) + ", " + note();
-    });
+    report(static_cast<double>(done) / static_cast<double>(total_),
+           [&] { return "step " + std::to_string(done) + "/" + std::to_string(total_) + ", " + note(); });
   }
 
   /// The same for a stage measured by a fraction in [0, 1] rather than steps.
@@ -33,7 +32,8 @@ class Progress {
     const double elapsed = seconds(now - start_);
     if (elapsed < 2.0 || seconds(now - last_) < (tty_ ? 1.0 : 15.0)) return;
     last_ = now;
-    const std::string left = fraction > 0.0 ? format(elapsed * (1.0 - fraction) / fraction) + " left" : "time left unknown";
+    const std::string left =
+        fraction > 0.0 ? format(elapsed * (1.0 - fraction) / fraction) + " left" : "time left unknown";
     std::fprintf(stderr, "%s[%5.1f%%] %s, %s%s", tty_ ? "\r" : "", 100.0 * fraction, note().c_str(), left.c_str(),
                  tty_ ? "   " : "\n");
     std::fflush(stderr);

@@ -9,8 +9,8 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -26,10 +26,10 @@
 #include "interphase/core/version.hpp"
 #include "progress.hpp"
 #include "run_layout.hpp"
-#include "run_status.hpp"
-#include "stop_request.hpp"
 #include "run_scene.hpp"
+#include "run_status.hpp"
 #include "scene_loader.hpp"
+#include "stop_request.hpp"
 
 namespace interphase::cli {
 
@@ -61,7 +61,6 @@ void append_row(std::string& out, const ShearState& s) {
   }
   out += '\n';
 }
-
 
 /// FNV-1a of a file's bytes: a resumed run checks that its scene file has not changed.
 std::uint64_t file_fingerprint(const fs::path& file) {
@@ -113,13 +112,17 @@ struct ShearRecord {
   void serialize(Archive& a) {
     a(series);
     a(columns);
-    for (double* v : {&peak, &peak_at, &max_dilation, &max_inertial, &smallest_critical, &max_overlap_ratio, &seconds, &shear_seconds}) a(*v);
+    for (double* v : {&peak, &peak_at, &max_dilation, &max_inertial, &smallest_critical, &max_overlap_ratio, &seconds,
+                      &shear_seconds})
+      a(*v);
     a(stiffness_warned);
     a(ratios);
     a(initial.time);
     a(initial.step);
     a(initial.id);
-    for (auto* v : {&initial.x, &initial.y, &initial.radius, &initial.rotation, &initial.vx, &initial.vy, &initial.omega}) a(*v);
+    for (auto* v :
+         {&initial.x, &initial.y, &initial.radius, &initial.rotation, &initial.vx, &initial.vy, &initial.omega})
+      a(*v);
     a(steps_before_shear);
   }
 };
@@ -136,7 +139,8 @@ void append_columns(std::string& out, double u, const std::vector<std::vector<st
       append_number(out, static_cast<std::int64_t>(c + 1));
       out += ',';
       append_number(out, now.id[t]);
-      for (const double v : {initial.x[t], initial.y[t], now.x[t], now.y[t], now.x[t] - initial.x[t], now.y[t] - initial.y[t]}) {
+      for (const double v :
+           {initial.x[t], initial.y[t], now.x[t], now.y[t], now.x[t] - initial.x[t], now.y[t] - initial.y[t]}) {
         out += ',';
         append_number(out, 1e3 * v);
       }
@@ -227,7 +231,8 @@ class ShearRun {
             record_.add(s);
             status_.update({"shearing", 1e3 * s.shear_displacement, 1e3 * spec_.shear_displacement});
             progress.report((s.shear_displacement - done_before) / (spec_.shear_displacement - done_before), [&] {
-              return "shearing, " + mm_label(1e3 * s.shear_displacement) + " of " + mm_label(1e3 * spec_.shear_displacement) + " mm";
+              return "shearing, " + mm_label(1e3 * s.shear_displacement) + " of " +
+                     mm_label(1e3 * spec_.shear_displacement) + " mm";
             });
           },
           [&](double u) {
@@ -238,7 +243,8 @@ class ShearRun {
           [&] {
             monitor_stiffness();
             const auto now = clock::now();
-            const bool due = spec_.checkpoint_minutes > 0.0 && seconds(now - last_checkpoint) >= 60.0 * spec_.checkpoint_minutes;
+            const bool due =
+                spec_.checkpoint_minutes > 0.0 && seconds(now - last_checkpoint) >= 60.0 * spec_.checkpoint_minutes;
             stopped = interrupt.requested() ||
                       (options_.stop_at && test.shear_displacement() >= *options_.stop_at - 1e-15 && !test.finished());
             if (due || stopped) {
@@ -290,9 +296,10 @@ class ShearRun {
     record_.smallest_critical = std::min(record_.smallest_critical, now);
     if (!record_.stiffness_warned && std::isfinite(now) && world.time_step() > 1.5 * spec_.safety * now) {
       record_.stiffness_warned = true;
-      std::cerr << "\ninterphase: warning: step " << world.steps() << ": the contacts are stiffer than planned; dt = "
-                << world.time_step() << " s is " << world.time_step() / now << " of the current critical step " << now
-                << " s (planned: " << spec_.safety << "); lower interface_shear.safety\n";
+      std::cerr << "\ninterphase: warning: step " << world.steps()
+                << ": the contacts are stiffer than planned; dt = " << world.time_step() << " s is "
+                << world.time_step() / now << " of the current critical step " << now << " s (planned: " << spec_.safety
+                << "); lower interface_shear.safety\n";
     }
   }
 
@@ -311,8 +318,8 @@ class ShearRun {
   InstabilityError unstable(const InstabilityError& e) const {
     const fs::path kept = out_ / "snapshots" / "last-good.csv";
     std::ostringstream m;
-    m << e.what() << ". The time step is " << test_->world().time_step() << " s (interface_shear.safety = " << spec_.safety
-      << " of the critical step planned at the working force).";
+    m << e.what() << ". The time step is " << test_->world().time_step()
+      << " s (interface_shear.safety = " << spec_.safety << " of the critical step planned at the working force).";
     if (last_good_) {
       io::write_snapshot_csv(kept, *last_good_);
       m << " The last state that passed the check (step " << last_good_step_ << ") is in " << kept.string() << ".";
@@ -410,7 +417,8 @@ class ShearRun {
       }
       const analysis::StressPeak first = analysis::first_peak(u, r, 0.1e-3);
       j["first_peak_stress_ratio"] = first.found ? nlohmann::json(first.ratio) : nlohmann::json(nullptr);
-      j["shear_displacement_at_first_peak_mm"] = first.found ? nlohmann::json(1e3 * first.displacement) : nlohmann::json(nullptr);
+      j["shear_displacement_at_first_peak_mm"] =
+          first.found ? nlohmann::json(1e3 * first.displacement) : nlohmann::json(nullptr);
     }
     j["residual_stress_ratio"] = residual;
     j["max_dilation_mm"] = 1e3 * record_.max_dilation;
@@ -480,7 +488,8 @@ int resume_interface_shear(const fs::path& dir, RunOptions options) {
   std::ifstream in(file, std::ios::binary);
   if (!in) {
     if (fs::exists(dir / "summary.json"))
-      throw InputError(dir.string() + ": the run has finished (summary.json is there, no checkpoint): nothing to resume");
+      throw InputError(dir.string() +
+                       ": the run has finished (summary.json is there, no checkpoint): nothing to resume");
     throw InputError(file.string() + ": no checkpoint to resume from");
   }
   std::ostringstream buffer;
@@ -502,9 +511,11 @@ int resume_interface_shear(const fs::path& dir, RunOptions options) {
     options.out_dir = dir;
     if (!fs::exists(scene)) throw InputError(file.string() + ": the run's scene file " + scene + " is gone");
     if (file_fingerprint(scene) != fingerprint)
-      throw InputError(file.string() + ": the scene file " + scene + " has changed since the run began; resuming would mix two scenes");
+      throw InputError(file.string() + ": the scene file " + scene +
+                       " has changed since the run began; resuming would mix two scenes");
     const scene::SceneSpec spec = load_scene(scene, options.overrides);
-    if (!spec.interface_shear) throw InputError(file.string() + ": the checkpoint's scene is not an interface shear test");
+    if (!spec.interface_shear)
+      throw InputError(file.string() + ": the checkpoint's scene is not an interface shear test");
     const InterfaceShearSpec& s = *spec.interface_shear;
     return with_shear_run(spec.source, s, options, [&](auto&& run) {
       run.restore(r);

@@ -62,7 +62,8 @@ template <class World>
 std::string series_header(const World& w) {
   std::string h = "step,time_s,kinetic_energy_j,elastic_energy_j,contacts,wall_contacts,max_overlap_ratio";
   for (const auto& wall : w.walls())
-    h += ",wall_" + wall.name + "_fx_n,wall_" + wall.name + "_fy_n,wall_" + wall.name + "_x_m,wall_" + wall.name + "_y_m";
+    h += ",wall_" + wall.name + "_fx_n,wall_" + wall.name + "_fy_n,wall_" + wall.name + "_x_m,wall_" + wall.name +
+         "_y_m";
   return h + '\n';
 }
 
@@ -90,7 +91,9 @@ int run_with(const scene::SceneSpec& spec, const RunOptions& options) {
   auto world = scene::build_world<Model>(spec);
   const TimeStepChoice ts = choose_time_step(world, spec);
   const std::int64_t total_steps =
-      spec.time.steps ? *spec.time.steps : std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(*spec.time.duration / ts.dt - 1e-9)));
+      spec.time.steps
+          ? *spec.time.steps
+          : std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(*spec.time.duration / ts.dt - 1e-9)));
   const double critical = ts.at_working_force.critical();
   if (!ts.automatic && std::isfinite(critical) && ts.dt > critical)
     std::cerr << "interphase: warning: time.dt = " << ts.dt << " s is above the critical step " << critical
@@ -141,9 +144,10 @@ int run_with(const scene::SceneSpec& spec, const RunOptions& options) {
     smallest_critical = std::min(smallest_critical, now);
     if (!warned && std::isfinite(now) && ts.dt > spec.time.safety * now * 1.5) {
       warned = true;
-      std::cerr << "\ninterphase: warning: step " << world.steps() << ": the contacts are stiffer than expected; dt = "
-                << ts.dt << " s is " << ts.dt / now << " of the current critical step " << now
-                << " s (asked: " << spec.time.safety << "); set time.working_force higher or time.safety lower\n";
+      std::cerr << "\ninterphase: warning: step " << world.steps()
+                << ": the contacts are stiffer than expected; dt = " << ts.dt << " s is " << ts.dt / now
+                << " of the current critical step " << now << " s (asked: " << spec.time.safety
+                << "); set time.working_force higher or time.safety lower\n";
     }
   };
 
@@ -183,10 +187,10 @@ int run_with(const scene::SceneSpec& spec, const RunOptions& options) {
     const fs::path kept = out / "snapshots" / "last-good.csv";
     io::write_snapshot_csv(kept, last_good);
     std::ostringstream m;
-    m << e.what() << ". The time step is " << ts.dt << " s ("
-      << (ts.automatic ? "chosen automatically" : "time.dt") << "); the critical step expected at the working force "
-      << ts.working_force << " N is " << critical << " s. The last state that passed the check (step " << last_good_step
-      << ") is in " << kept.string() << "; series.csv and trajectory.csv run up to the failure";
+    m << e.what() << ". The time step is " << ts.dt << " s (" << (ts.automatic ? "chosen automatically" : "time.dt")
+      << "); the critical step expected at the working force " << ts.working_force << " N is " << critical
+      << " s. The last state that passed the check (step " << last_good_step << ") is in " << kept.string()
+      << "; series.csv and trajectory.csv run up to the failure";
     throw InstabilityError(m.str());
   }
   progress.finish();
@@ -211,9 +215,12 @@ int run_with(const scene::SceneSpec& spec, const RunOptions& options) {
   j["working_force_n"] = ts.working_force;
   j["dt_critical_at_working_force_s"] = std::isfinite(critical) ? nlohmann::json(critical) : nlohmann::json(nullptr);
   j["dt_critical_modes_s"] = {
-      {"normal", std::isfinite(ts.at_working_force.normal) ? nlohmann::json(ts.at_working_force.normal) : nlohmann::json(nullptr)},
-      {"tangential", std::isfinite(ts.at_working_force.tangential) ? nlohmann::json(ts.at_working_force.tangential) : nlohmann::json(nullptr)},
-      {"rolling", std::isfinite(ts.at_working_force.rolling) ? nlohmann::json(ts.at_working_force.rolling) : nlohmann::json(nullptr)}};
+      {"normal", std::isfinite(ts.at_working_force.normal) ? nlohmann::json(ts.at_working_force.normal)
+                                                           : nlohmann::json(nullptr)},
+      {"tangential", std::isfinite(ts.at_working_force.tangential) ? nlohmann::json(ts.at_working_force.tangential)
+                                                                   : nlohmann::json(nullptr)},
+      {"rolling", std::isfinite(ts.at_working_force.rolling) ? nlohmann::json(ts.at_working_force.rolling)
+                                                             : nlohmann::json(nullptr)}};
   j["dt_rayleigh_s"] = std::isfinite(ts.rayleigh) ? nlohmann::json(ts.rayleigh) : nlohmann::json(nullptr);
   j["dt_critical_smallest_observed_s"] =
       std::isfinite(smallest_critical) ? nlohmann::json(smallest_critical) : nlohmann::json(nullptr);
@@ -243,9 +250,12 @@ int run_scene(const scene::SceneSpec& spec, const RunOptions& options) {
   if (spec.interface_shear) return run_interface_shear(spec, options);
   if (options.threads > 0) omp_set_num_threads(options.threads);
   switch (scene::choose_bundle(spec)) {
-    case scene::ModelBundle::full: return run_with<FullModel>(spec, options);
-    case scene::ModelBundle::no_rolling: return run_with<NoRollingModel>(spec, options);
-    case scene::ModelBundle::frictionless: return run_with<FrictionlessModel>(spec, options);
+    case scene::ModelBundle::full:
+      return run_with<FullModel>(spec, options);
+    case scene::ModelBundle::no_rolling:
+      return run_with<NoRollingModel>(spec, options);
+    case scene::ModelBundle::frictionless:
+      return run_with<FrictionlessModel>(spec, options);
   }
   return 1;
 }

@@ -12,7 +12,7 @@ namespace interphase::cli {
 
 struct RunOptions {
   std::filesystem::path out_dir = "out";
-  int threads = 0;  ///< 0 = OpenMP's default
+  int threads = 0;       ///< 0 = OpenMP's default
   bool progress = true;  ///< progress line on stderr for runs longer than a few seconds
   bool figures = true;   ///< draw DIR/figures/ with tools/plot (interface shear runs)
   /// Interface shear: stop at this shear displacement (m), writing a checkpoint to resume from.

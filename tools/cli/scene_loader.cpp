@@ -19,8 +19,8 @@
 #include <map>
 #include <optional>
 #include <span>
-#include <stdexcept>
 #include <sstream>
+#include <stdexcept>
 #include <string_view>
 #include <system_error>
 #include <type_traits>
@@ -41,9 +41,8 @@ using namespace schema;
 // The schema
 // ---------------------------------------------------------------------------------------------
 
-constexpr std::array<std::string_view, 10> top_keys{
-    "model", "materials", "friction", "particles", "particles_file",
-    "walls", "time",      "neighbours", "output", "interface_shear"};
+constexpr std::array<std::string_view, 10> top_keys{"model", "materials", "friction",   "particles", "particles_file",
+                                                    "walls", "time",      "neighbours", "output",    "interface_shear"};
 constexpr std::array<std::string_view, 7> model_keys{
     "rolling", "damping_normal", "damping_tangential", "restitution", "gravity", "thickness", "mass"};
 constexpr std::array<std::string_view, 4> material_keys{"name", "density", "shear_modulus", "poisson"};
@@ -64,9 +63,8 @@ constexpr std::array<Choice<scene::MassModel>, 2> mass_models{
 std::optional<std::pair<std::size_t, std::size_t>> first_duplicate(const std::vector<std::int64_t>& ids) {
   std::vector<std::size_t> order(ids.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return ids[a] != ids[b] ? ids[a] < ids[b] : a < b;
-  });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return ids[a] != ids[b] ? ids[a] < ids[b] : a < b; });
   std::optional<std::pair<std::size_t, std::size_t>> best;
   for (std::size_t k = 1; k < order.size(); ++k) {
     if (ids[order[k]] != ids[order[k - 1]]) continue;
@@ -80,17 +78,15 @@ std::optional<std::pair<std::size_t, std::size_t>> first_duplicate(const std::ve
 void read_model(const Table& m, scene::ModelSpec& model) {
   model.rolling = m.opt("rolling", m.choice(rolling_models)).value_or(model.rolling);
   model.damping_normal = m.opt("damping_normal", m.num(non_negative)).value_or(model.damping_normal);
-  model.damping_tangential =
-      m.opt("damping_tangential", m.num(non_negative)).value_or(model.damping_tangential);
+  model.damping_tangential = m.opt("damping_tangential", m.num(non_negative)).value_or(model.damping_tangential);
   model.restitution = m.opt("restitution", m.num(zero_to_one));
   model.gravity = m.opt("gravity", m.vec2()).value_or(model.gravity);
   model.thickness = m.opt("thickness", m.num(non_negative)).value_or(model.thickness);
   model.mass = m.opt("mass", m.choice(mass_models)).value_or(model.mass);
   if (model.restitution && (model.damping_normal != 0.0 || model.damping_tangential != 0.0)) {
-    m.fail("restitution",
-           "cannot be given together with a nonzero damping ratio (damping_normal = " +
-               fmt(model.damping_normal) + ", damping_tangential = " + fmt(model.damping_tangential) +
-               "): the ratios are derived from the restitution; give one or the other");
+    m.fail("restitution", "cannot be given together with a nonzero damping ratio (damping_normal = " +
+                              fmt(model.damping_normal) + ", damping_tangential = " + fmt(model.damping_tangential) +
+                              "): the ratios are derived from the restitution; give one or the other");
   }
 }
 
@@ -101,8 +97,8 @@ void read_materials(const Table& top, SceneSpec& spec) {
     if (mat.name.empty()) m.fail("name", "must not be empty");
     for (std::size_t j = 0; j < spec.materials.size(); ++j) {
       if (spec.materials[j].name == mat.name) {
-        m.fail("name", "duplicate material name " + quote(mat.name) + " (already used by " +
-                           index_path("materials", j) + ")");
+        m.fail("name",
+               "duplicate material name " + quote(mat.name) + " (already used by " + index_path("materials", j) + ")");
       }
     }
     mat.density = m.req("density", m.num(positive));
@@ -164,8 +160,8 @@ void read_inline_particles(const Table& top, SceneSpec& spec) {
   if (const auto dup = first_duplicate(ids)) {
     const Table& t = tables[dup->second];
     t.fail("id", "duplicate id " + std::to_string(ids[dup->second]) + " (already used by " +
-                     index_path("particles", dup->first) + " on " +
-                     top.ctx().line_of(tables[dup->first].get("id")) + ")");
+                     index_path("particles", dup->first) + " on " + top.ctx().line_of(tables[dup->first].get("id")) +
+                     ")");
   }
 }
 
@@ -253,8 +249,7 @@ void read_particles_csv(const fs::path& csv, const std::vector<scene::MaterialSp
   }
   for (std::size_t col = 0; col < nrequired; ++col) {
     if (field_of[col] == SIZE_MAX) {
-      csv_fail(file, line_no, names[col],
-               "missing from the header (required columns: id,x,y,radius,material)");
+      csv_fail(file, line_no, names[col], "missing from the header (required columns: id,x,y,radius,material)");
     }
   }
 
@@ -275,8 +270,7 @@ void read_particles_csv(const fs::path& csv, const std::vector<scene::MaterialSp
     const std::size_t n = split(line, fields);
     if (n != fields.size()) {
       csv_fail(file, line_no, "",
-               "expected " + std::to_string(fields.size()) + " fields as in the header, got " +
-                   std::to_string(n));
+               "expected " + std::to_string(fields.size()) + " fields as in the header, got " + std::to_string(n));
     }
     scene::ParticleSpec p;
     const std::string_view id_text = fields[field_of[id]];
@@ -325,8 +319,7 @@ void read_particles(const Table& top, SceneSpec& spec) {
   const toml::node* file_node = top.get("particles_file");
   if (file_node == nullptr) return read_inline_particles(top, spec);
   if (const toml::node* inline_node = top.get("particles")) {
-    top.fail("particles_file", "cannot be used together with inline [[particles]] (" +
-                                   top.ctx().line_of(inline_node) +
+    top.fail("particles_file", "cannot be used together with inline [[particles]] (" + top.ctx().line_of(inline_node) +
                                    "): give the particles in one place or the other");
   }
   const Table pf = top.table("particles_file", particles_file_keys);
@@ -361,8 +354,8 @@ void read_walls(const Table& top, SceneSpec& spec, std::vector<const toml::node*
         pts.push_back(to_vec2(c, a[k], index_path(p, k)));
         if (k > 0 && pts[k] == pts[k - 1]) {
           c.fail(&a[k], index_path(p, k),
-                 "zero-length segment: point " + std::to_string(k) + " repeats point " +
-                     std::to_string(k - 1) + " [" + fmt(pts[k][0]) + ", " + fmt(pts[k][1]) + "]");
+                 "zero-length segment: point " + std::to_string(k) + " repeats point " + std::to_string(k - 1) + " [" +
+                     fmt(pts[k][0]) + ", " + fmt(pts[k][1]) + "]");
         }
       }
       return pts;
@@ -390,8 +383,7 @@ void read_time(const Table& t, scene::TimeSpec& time) {
 
 /// Every pair of materials that can meet needs a [[friction]] entry (a lone particle of a
 /// material cannot meet its own).
-void check_friction_coverage(const Ctx& c, const SceneSpec& spec,
-                             const std::vector<const toml::node*>& wall_nodes) {
+void check_friction_coverage(const Ctx& c, const SceneSpec& spec, const std::vector<const toml::node*>& wall_nodes) {
   const std::size_t n = spec.materials.size();
   std::vector<std::size_t> in_particles(n, 0);
   std::vector<char> has(n * n, 0);
@@ -400,8 +392,9 @@ void check_friction_coverage(const Ctx& c, const SceneSpec& spec,
   auto need = [&](std::size_t a, std::size_t b, const toml::node* at, const std::string& why) {
     if (has[a * n + b]) return;
     const std::string pair = "[" + quote(spec.materials[a].name) + ", " + quote(spec.materials[b].name) + "]";
-    c.fail(at, "friction", "no [[friction]] entry for the pair " + pair + ", which can meet (" + why +
-                               "); add one with pair = " + pair);
+    c.fail(
+        at, "friction",
+        "no [[friction]] entry for the pair " + pair + ", which can meet (" + why + "); add one with pair = " + pair);
   };
   for (std::size_t a = 0; a < n; ++a) {
     if (!in_particles[a]) continue;
@@ -420,28 +413,49 @@ void check_friction_coverage(const Ctx& c, const SceneSpec& spec,
   }
 }
 
-
 // ---- [interface_shear] ----------------------------------------------------------------------
 
 constexpr std::array<std::string_view, 1> interface_top_keys{"interface_shear"};
-constexpr std::array<std::string_view, 24> interface_keys{
-    "length", "height", "dead_zone", "normal_stress", "shear_velocity", "target_inertial_number",
-    "quasi_static_limit", "shear_displacement", "snapshots", "columns", "column_width_d50", "density_scaling",
-    "thickness", "safety", "output_interval", "checkpoint_minutes", "max_overlap_fraction", "surface", "sample", "material", "contact",
-    "preparation", "precision", "skin_d50"};
-constexpr std::array<std::string_view, 11> surface_keys{
-    "kind", "rt_d50", "sw_d50", "sr_d50", "apex", "height_spread", "width_spread", "spacing_spread", "skew", "seed", "profile"};
+constexpr std::array<std::string_view, 24> interface_keys{"length",
+                                                          "height",
+                                                          "dead_zone",
+                                                          "normal_stress",
+                                                          "shear_velocity",
+                                                          "target_inertial_number",
+                                                          "quasi_static_limit",
+                                                          "shear_displacement",
+                                                          "snapshots",
+                                                          "columns",
+                                                          "column_width_d50",
+                                                          "density_scaling",
+                                                          "thickness",
+                                                          "safety",
+                                                          "output_interval",
+                                                          "checkpoint_minutes",
+                                                          "max_overlap_fraction",
+                                                          "surface",
+                                                          "sample",
+                                                          "material",
+                                                          "contact",
+                                                          "preparation",
+                                                          "precision",
+                                                          "skin_d50"};
+constexpr std::array<std::string_view, 11> surface_keys{"kind", "rt_d50",        "sw_d50",       "sr_d50",
+                                                        "apex", "height_spread", "width_spread", "spacing_spread",
+                                                        "skew", "seed",          "profile"};
 constexpr std::array<std::string_view, 4> sample_keys{"d_min", "d_max", "seed", "porosity"};
 constexpr std::array<std::string_view, 4> is_material_keys{"density", "shear_modulus", "poisson", "mass"};
 constexpr std::array<Choice<scene::InterfaceShearSpec::Precision>, 2> precisions{
-    {{"double", scene::InterfaceShearSpec::Precision::double_precision}, {"mixed", scene::InterfaceShearSpec::Precision::mixed}}};
+    {{"double", scene::InterfaceShearSpec::Precision::double_precision},
+     {"mixed", scene::InterfaceShearSpec::Precision::mixed}}};
 constexpr std::array<Choice<MassModel>, 2> body_masses{{{"sphere", MassModel::sphere}, {"disk", MassModel::disk}}};
-constexpr std::array<std::string_view, 9> contact_keys{
-    "rolling", "friction_particles", "friction_surface", "friction_walls", "friction_dead_zone", "friction_preparation",
-    "rolling_friction", "damping_normal", "damping_tangential"};
+constexpr std::array<std::string_view, 9> contact_keys{"rolling",          "friction_particles", "friction_surface",
+                                                       "friction_walls",   "friction_dead_zone", "friction_preparation",
+                                                       "rolling_friction", "damping_normal",     "damping_tangential"};
 constexpr std::array<std::string_view, 10> preparation_keys{
-    "initial_radius_fraction", "growth_per_step", "growth_porosity", "jamming_stress_fraction", "inertial_number",
-    "expected_porosity", "expansion_stress_factor", "consolidation_tolerance", "unbalanced_force_limit", "max_steps"};
+    "initial_radius_fraction", "growth_per_step",   "growth_porosity",         "jamming_stress_fraction",
+    "inertial_number",         "expected_porosity", "expansion_stress_factor", "consolidation_tolerance",
+    "unbalanced_force_limit",  "max_steps"};
 constexpr std::array<Choice<scene::SurfaceKind>, 3> surface_kinds{{{"regular", scene::SurfaceKind::regular},
                                                                    {"irregular", scene::SurfaceKind::irregular},
                                                                    {"measured", scene::SurfaceKind::measured}}};
@@ -471,9 +485,12 @@ scene::Profile read_profile_csv(const fs::path& csv) {
     if (comma == std::string_view::npos || t.find(',', comma + 1) != std::string_view::npos)
       csv_fail(file, line_no, "", "expected two fields x,y");
     double x = 0.0, y = 0.0;
-    if (!parse_double(trim(t.substr(0, comma)), x) || !std::isfinite(x)) csv_fail(file, line_no, "x", "not a finite number");
-    if (!parse_double(trim(t.substr(comma + 1)), y) || !std::isfinite(y)) csv_fail(file, line_no, "y", "not a finite number");
-    if (!p.x.empty() && !(x > p.x.back())) csv_fail(file, line_no, "x", "must increase from row to row, got " + fmt(x) + " after " + fmt(p.x.back()));
+    if (!parse_double(trim(t.substr(0, comma)), x) || !std::isfinite(x))
+      csv_fail(file, line_no, "x", "not a finite number");
+    if (!parse_double(trim(t.substr(comma + 1)), y) || !std::isfinite(y))
+      csv_fail(file, line_no, "y", "not a finite number");
+    if (!p.x.empty() && !(x > p.x.back()))
+      csv_fail(file, line_no, "x", "must increase from row to row, got " + fmt(x) + " after " + fmt(p.x.back()));
     p.x.push_back(x);
     p.y.push_back(y);
   }
@@ -486,11 +503,15 @@ scene::InterfaceShearSpec read_interface_shear(const Ctx& c, const toml::table& 
   const Table top(c, root, "", interface_top_keys);
   const Table t = top.table("interface_shear", interface_keys);
   scene::InterfaceShearSpec s;
-  auto num = [&](const Table& tab, std::string_view key, double& v, Range r) { v = tab.opt(key, tab.num(r)).value_or(v); };
+  auto num = [&](const Table& tab, std::string_view key, double& v, Range r) {
+    v = tab.opt(key, tab.num(r)).value_or(v);
+  };
   num(t, "length", s.length, positive);
   num(t, "height", s.height, positive);
   num(t, "dead_zone", s.dead_zone, non_negative);
-  if (!(s.length > 2.0 * s.dead_zone)) t.fail("dead_zone", "two dead zones of " + fmt(s.dead_zone) + " m leave no rough section in a box " + fmt(s.length) + " m long");
+  if (!(s.length > 2.0 * s.dead_zone))
+    t.fail("dead_zone",
+           "two dead zones of " + fmt(s.dead_zone) + " m leave no rough section in a box " + fmt(s.length) + " m long");
   num(t, "normal_stress", s.normal_stress, positive);
   s.precision = t.opt("precision", t.choice(precisions)).value_or(s.precision);
   num(t, "skin_d50", s.skin_d50, positive);
@@ -501,7 +522,8 @@ scene::InterfaceShearSpec read_interface_shear(const Ctx& c, const toml::table& 
   if (const toml::node* n = t.get("snapshots")) {
     const auto& a = to_array(c, *n, t.path("snapshots"), "an array of shear displacements (m)");
     s.snapshot_displacements.clear();
-    for (std::size_t i = 0; i < a.size(); ++i) s.snapshot_displacements.push_back(to_number(c, a[i], index_path(t.path("snapshots"), i), positive));
+    for (std::size_t i = 0; i < a.size(); ++i)
+      s.snapshot_displacements.push_back(to_number(c, a[i], index_path(t.path("snapshots"), i), positive));
   }
   s.columns = static_cast<int>(t.opt("columns", t.integer({1, 1000})).value_or(s.columns));
   num(t, "column_width_d50", s.column_width_d50, positive);
@@ -524,7 +546,8 @@ scene::InterfaceShearSpec read_interface_shear(const Ctx& c, const toml::table& 
   num(sf, "skew", s.surface.skew, {0.0, 1.0, false, true});
   s.surface.seed = static_cast<std::uint64_t>(sf.opt("seed", sf.integer(at_least_zero)).value_or(1));
   if (const auto profile = sf.opt("profile", sf.str())) {
-    if (s.surface.kind != scene::SurfaceKind::measured) sf.fail("profile", "a profile file is read only with kind = \"measured\"");
+    if (s.surface.kind != scene::SurfaceKind::measured)
+      sf.fail("profile", "a profile file is read only with kind = \"measured\"");
     s.surface.measured = read_profile_csv(c.path.parent_path() / *profile);
   } else if (s.surface.kind == scene::SurfaceKind::measured) {
     sf.fail("profile", "kind = \"measured\" needs profile = \"file.csv\" (columns x,y in metres)");
@@ -544,7 +567,8 @@ scene::InterfaceShearSpec read_interface_shear(const Ctx& c, const toml::table& 
   s.mass = mt.opt("mass", mt.choice(body_masses)).value_or(s.mass);
 
   const Table ct = t.table("contact", contact_keys);
-  s.rolling = ct.opt("rolling", ct.choice(rolling_models)).value_or(scene::RollingModel::epsd) == scene::RollingModel::epsd;
+  s.rolling =
+      ct.opt("rolling", ct.choice(rolling_models)).value_or(scene::RollingModel::epsd) == scene::RollingModel::epsd;
   num(ct, "friction_particles", s.friction_particles, non_negative);
   num(ct, "friction_surface", s.friction_surface, non_negative);
   num(ct, "friction_walls", s.friction_walls, non_negative);
@@ -589,8 +613,8 @@ SceneSpec build(const Ctx& c, const toml::table& root) {
 
   const Table nb = top.table("neighbours", neighbour_keys);
   spec.neighbours.skin = nb.auto_or_number("skin", positive);
-  spec.neighbours.reorder_every = static_cast<int>(
-      nb.opt("reorder_every", nb.integer({0, INT_MAX})).value_or(spec.neighbours.reorder_every));
+  spec.neighbours.reorder_every =
+      static_cast<int>(nb.opt("reorder_every", nb.integer({0, INT_MAX})).value_or(spec.neighbours.reorder_every));
 
   const Table out = top.table("output", output_keys);
   spec.output.every = out.opt("every", out.integer(at_least_one)).value_or(spec.output.every);
@@ -605,7 +629,6 @@ SceneSpec build(const Ctx& c, const toml::table& root) {
 // ---------------------------------------------------------------------------------------------
 // --set KEY=VALUE
 // ---------------------------------------------------------------------------------------------
-
 
 /// A one-key document `v = <rhs>` whose nodes carry the source "--set KEY".
 std::optional<toml::table> fragment(const std::string& rhs, const std::string& source) {
@@ -663,12 +686,12 @@ void apply_override(toml::table& root, const std::string& text) {
       std::size_t index = 0;
       const auto [p, ec] = std::from_chars(part.data(), part.data() + part.size(), index);
       if (ec != std::errc() || p != part.data() + part.size()) {
-        override_fail(what, walked + " is an array; expected an index after it (0 to " +
-                                std::to_string(a->size()) + " - 1), got " + quote(part));
+        override_fail(what, walked + " is an array; expected an index after it (0 to " + std::to_string(a->size()) +
+                                " - 1), got " + quote(part));
       }
       if (index >= a->size()) {
-        override_fail(what, "index " + part + " is out of range: " + walked + " has " + std::to_string(a->size()) +
-             " entries");
+        override_fail(
+            what, "index " + part + " is out of range: " + walked + " has " + std::to_string(a->size()) + " entries");
       }
       if (last) {
         a->replace(a->cbegin() + static_cast<std::ptrdiff_t>(index), std::move(v));

@@ -16,14 +16,14 @@ namespace interphase::cli {
 /// tables: `materials.0.density=2000`), validates every key and returns the scene.
 ///
 /// Throws interphase::InputError for any bad input. Messages have the form
-///   `<file>:<line>: <key path>: <reason>`           e.g. `a.toml:14: particles[3].radius: must be positive, got -0.001`
+///   `<file>:<line>: <key path>: <reason>`           e.g. `a.toml:14: particles[3].radius: must be positive, got
+///   -0.001`
 ///   `<file> (--set <KEY>): <key path>: <reason>`    for a value that came from an override
 ///   `<file>: <key path>: <reason>`                  where no line applies (a missing table)
 ///   `<file>:<line>:<column>: TOML syntax error: <toml++'s description>`
 ///   `<csv>:<line>: column <name>: <reason>`         for a row of [particles_file]
 ///   `--set <KEY>: <reason>`                         for a malformed override
-scene::SceneSpec load_scene(const std::filesystem::path& file,
-                            const std::vector<std::string>& overrides = {});
+scene::SceneSpec load_scene(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
 
 /// The loader's own lists of the keys each table accepts (for the key reference,
 /// scene_reference.hpp, and its test), by the table's dotted path: "" for the top level (its

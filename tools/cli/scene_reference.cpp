@@ -55,7 +55,8 @@ Default words(std::string s) { return {std::move(s), false}; }
 const Default required = words("required");
 
 KeyDoc key(std::string name, std::string type, Default d, std::string unit, std::string allowed, std::string meaning) {
-  return {std::move(name), std::move(type), std::move(d.text), d.literal, std::move(unit), std::move(allowed), std::move(meaning)};
+  return {std::move(name), std::move(type),    std::move(d.text), d.literal,
+          std::move(unit), std::move(allowed), std::move(meaning)};
 }
 
 /// The choices of a choice key, from the loader: `"none"`, `"epsd"`.
@@ -78,9 +79,12 @@ std::vector<TableDoc> generic_tables(const scene::SceneSpec& g) {
   const scene::WallSpec w = g.walls.empty() ? scene::WallSpec{} : g.walls.front();
   const scene::TimeSpec& t = g.time;
   return {
-      {"model", false, "The contact model and the body forces.",
+      {"model",
+       false,
+       "The contact model and the body forces.",
        {key("rolling", string_t, string(choice_name(m.rolling)), "-", one_of("model.rolling"),
-            "Rolling resistance: `\"epsd\"` switches on the elastic-plastic spring-dashpot rolling model, which a nonzero "
+            "Rolling resistance: `\"epsd\"` switches on the elastic-plastic spring-dashpot rolling model, which a "
+            "nonzero "
             "`friction[i].rolling` needs."),
         key("damping_normal", number_t, number(m.damping_normal), "-", non_negative,
             "Critical damping ratio of the normal contact dashpot."),
@@ -96,19 +100,26 @@ std::vector<TableDoc> generic_tables(const scene::SceneSpec& g) {
         key("mass", string_t, string(choice_name(m.mass)), "-", one_of("model.mass"),
             "Particle mass and inertia: `\"sphere\"`, m = 4/3 pi r^3 rho (3D grains moving in a plane); `\"disk\"`, "
             "m = pi r^2 rho, a disk 1 m thick.")}},
-      {"materials", true, "One entry per material; particles and walls name them.",
-       {key("name", string_t, required, "-", "not empty, unique", "The name particles, walls and `[[friction]]` pairs use."),
+      {"materials",
+       true,
+       "One entry per material; particles and walls name them.",
+       {key("name", string_t, required, "-", "not empty, unique",
+            "The name particles, walls and `[[friction]]` pairs use."),
         key("density", number_t, required, "kg/m^3", positive, "Density."),
         key("shear_modulus", number_t, required, "Pa", positive, "Shear modulus G of the Hertz-Mindlin contact."),
         key("poisson", number_t, required, "-", poisson, "Poisson's ratio.")}},
-      {"friction", true,
+      {"friction",
+       true,
        "The friction of one unordered pair of materials. Every pair that can meet (particles of the two materials, or "
        "particles and a wall) needs an entry, and a pair may have only one.",
-       {key("pair", "array of 2 strings", required, "-", "names of `[[materials]]`", "The two materials, in either order."),
+       {key("pair", "array of 2 strings", required, "-", "names of `[[materials]]`",
+            "The two materials, in either order."),
         key("sliding", number_t, required, "-", non_negative, "Coulomb sliding friction coefficient mu."),
         key("rolling", number_t, number(f.rolling), "-", non_negative,
             "Rolling friction mu_r (limit moment mu_r R* F_n); above 0 it needs `model.rolling = \"epsd\"`.")}},
-      {"particles", true, "One entry per particle, given in the scene; or all of them in `[particles_file]`, not both.",
+      {"particles",
+       true,
+       "One entry per particle, given in the scene; or all of them in `[particles_file]`, not both.",
        {key("id", integer_t, required, "-", "unique", "The particle's identifier in the outputs."),
         key("x", number_t, required, "m", any, "Initial x of the centre."),
         key("y", number_t, required, "m", any, "Initial y of the centre."),
@@ -117,17 +128,24 @@ std::vector<TableDoc> generic_tables(const scene::SceneSpec& g) {
         key("vy", number_t, number(p.vy), "m/s", any, "Initial y velocity."),
         key("omega", number_t, number(p.omega), "rad/s", any, "Initial angular velocity (counter-clockwise)."),
         key("material", string_t, required, "-", "a name of `[[materials]]`", "The particle's material.")}},
-      {"particles_file", false, "The particles from a CSV file instead of `[[particles]]` (not both).",
+      {"particles_file",
+       false,
+       "The particles from a CSV file instead of `[[particles]]` (not both).",
        {key("path", string_t, required, "-", "not empty",
             "The CSV file, relative to the scene file: a header row naming the columns `id,x,y,radius,material` and "
             "optionally `vx,vy,omega`, in any order, then one row per particle with the units of `[[particles]]`.")}},
-      {"walls", true, "One entry per rigid wall: a polyline moving at a constant velocity.",
-       {key("name", string_t, words("`\"wall-N\"`, N its index"), "-", "not empty, unique", "The wall's name in the outputs."),
+      {"walls",
+       true,
+       "One entry per rigid wall: a polyline moving at a constant velocity.",
+       {key("name", string_t, words("`\"wall-N\"`, N its index"), "-", "not empty, unique",
+            "The wall's name in the outputs."),
         key("points", "array of [x, y]", required, "m", "at least 2 points, no two in a row equal",
             "The polyline's vertices, in order."),
         key("material", string_t, required, "-", "a name of `[[materials]]`", "The wall's material."),
         key("velocity", vec2_t, vec2(w.velocity), "m/s", any, "The wall's constant velocity.")}},
-      {"time", false, "The time step and the length of the run; the table is required.",
+      {"time",
+       false,
+       "The time step and the length of the run; the table is required.",
        {key("dt", auto_t, auto_or(t.dt), "s", positive,
             "The time step; `\"auto\"`: `safety` times the critical step at the working force."),
         key("safety", number_t, number(t.safety), "-", unit_half_open,
@@ -139,14 +157,20 @@ std::vector<TableDoc> generic_tables(const scene::SceneSpec& g) {
         key("working_force", number_t, t.working_force ? number(*t.working_force) : words("estimated"), "N", positive,
             "Largest contact force expected, which sets the contact stiffness of the critical step; absent: estimated "
             "from gravity and the fastest particle or wall.")}},
-      {"neighbours", false, "The neighbour list.",
+      {"neighbours",
+       false,
+       "The neighbour list.",
        {key("skin", auto_t, auto_or(g.neighbours.skin), "m", positive,
             "Pairs closer than r_i + r_j + skin are listed; `\"auto\"`: 0.2 mean diameters."),
         key("reorder_every", integer_t, integer(g.neighbours.reorder_every), "-", "[0, 2147483647]",
             "Neighbour-list rebuilds between reorderings of the particles by cell; 0 = never.")}},
-      {"output", false, "What the run writes (docs/reference/outputs.md).",
-       {key("every", integer_t, integer(g.output.every), "steps", ">= 1", "Steps between rows of trajectory.csv and series.csv."),
-        key("trajectory", boolean_t, boolean(g.output.trajectory), "-", "`true`, `false`", "Whether to write trajectory.csv."),
+      {"output",
+       false,
+       "What the run writes (docs/reference/outputs.md).",
+       {key("every", integer_t, integer(g.output.every), "steps", ">= 1",
+            "Steps between rows of trajectory.csv and series.csv."),
+        key("trajectory", boolean_t, boolean(g.output.trajectory), "-", "`true`, `false`",
+            "Whether to write trajectory.csv."),
         key("snapshot_every", integer_t, integer(g.output.snapshot_every), "steps", ">= 0",
             "Steps between snapshots; 0 = the initial and final ones only.")}},
   };
@@ -155,7 +179,8 @@ std::vector<TableDoc> generic_tables(const scene::SceneSpec& g) {
 std::vector<TableDoc> interface_shear_tables(const scene::InterfaceShearSpec& s) {
   const scene::SurfaceSpec& sf = s.surface;
   return {
-      {"interface_shear", false,
+      {"interface_shear",
+       false,
        "The box, the loading and the numerics. A scene with this table has no other top-level table: the test builds "
        "its own materials, particles and walls.",
        {key("length", number_t, number(s.length), "m", positive, "Length of the box."),
@@ -201,11 +226,15 @@ std::vector<TableDoc> interface_shear_tables(const scene::InterfaceShearSpec& s)
             "Shear displacement between rows of series.csv."),
         key("checkpoint_minutes", number_t, number(s.checkpoint_minutes), "min", non_negative,
             "Wall-clock time between checkpoints while shearing; 0 = none.")}},
-      {"interface_shear.surface", false, "The rough section of the lower boundary, in D50 units.",
+      {"interface_shear.surface",
+       false,
+       "The rough section of the lower boundary, in D50 units.",
        {key("kind", string_t, string(choice_name(sf.kind)), "-", one_of("interface_shear.surface.kind"),
             "A regular saw-tooth, an irregular one drawn at random (from `seed`), or a measured profile (`profile`)."),
-        key("rt_d50", number_t, number(sf.rt_d50), "D50", non_negative, "Asperity height R_t (the mean, for irregular)."),
-        key("sw_d50", number_t, number(sf.sw_d50), "D50", positive, "Asperity base width S_w (the mean, for irregular)."),
+        key("rt_d50", number_t, number(sf.rt_d50), "D50", non_negative,
+            "Asperity height R_t (the mean, for irregular)."),
+        key("sw_d50", number_t, number(sf.sw_d50), "D50", positive,
+            "Asperity base width S_w (the mean, for irregular)."),
         key("sr_d50", number_t, number(sf.sr_d50), "D50", non_negative,
             "Flat spacing S_r between asperities (the mean, for irregular)."),
         key("apex", number_t, number(sf.apex), "-", unit_open,
@@ -223,7 +252,9 @@ std::vector<TableDoc> interface_shear_tables(const scene::InterfaceShearSpec& s)
         key("profile", string_t, words("required with `kind = \"measured\"`"), "-", "only with `kind = \"measured\"`",
             "The measured profile, a CSV file relative to the scene file: the header `x,y` (m), then at least two rows "
             "of increasing x; repeated along the rough section.")}},
-      {"interface_shear.sample", false, "The grains.",
+      {"interface_shear.sample",
+       false,
+       "The grains.",
        {key("d_min", number_t, number(s.d_min), "m", positive,
             "Smallest diameter; diameters are uniform in [d_min, d_max], and D50 = (d_min + d_max) / 2."),
         key("d_max", number_t, number(s.d_max), "m", ">= d_min", "Largest diameter."),
@@ -231,15 +262,19 @@ std::vector<TableDoc> interface_shear_tables(const scene::InterfaceShearSpec& s)
             "The seed of the grains' sizes and places (std::mt19937_64)."),
         key("porosity", number_t, number(s.target_porosity), "-", unit_open,
             "Target porosity; the number of grains is set for the larger of it and `preparation.expected_porosity`.")}},
-      {"interface_shear.material", false, "The one material of grains and boundaries.",
+      {"interface_shear.material",
+       false,
+       "The one material of grains and boundaries.",
        {key("density", number_t, number(s.density), "kg/m^3", positive, "Density."),
         key("shear_modulus", number_t, number(s.shear_modulus), "Pa", positive, "Shear modulus G."),
         key("poisson", number_t, number(s.poisson), "-", poisson, "Poisson's ratio."),
         key("mass", string_t, string(choice_name(s.mass)), "-", one_of("interface_shear.material.mass"),
             "`\"disk\"`: m = pi r^2 rho (a disk 1 m thick, PFC2D's); `\"sphere\"`: m = 4/3 pi r^3 rho.")}},
-      {"interface_shear.contact", false, "Friction and damping.",
-       {key("rolling", string_t, string(choice_name(s.rolling ? scene::RollingModel::epsd : scene::RollingModel::none)), "-",
-            one_of("interface_shear.contact.rolling"), "Rolling resistance: the EPSD model, or none."),
+      {"interface_shear.contact",
+       false,
+       "Friction and damping.",
+       {key("rolling", string_t, string(choice_name(s.rolling ? scene::RollingModel::epsd : scene::RollingModel::none)),
+            "-", one_of("interface_shear.contact.rolling"), "Rolling resistance: the EPSD model, or none."),
         key("friction_particles", number_t, number(s.friction_particles), "-", non_negative,
             "Sliding friction between grains while shearing."),
         key("friction_surface", number_t, number(s.friction_surface), "-", non_negative,
@@ -256,7 +291,8 @@ std::vector<TableDoc> interface_shear_tables(const scene::InterfaceShearSpec& s)
             "Critical damping ratio of the normal dashpot."),
         key("damping_tangential", number_t, number(s.damping_tangential), "-", non_negative,
             "Critical damping ratio of the tangential (and rolling) dashpots.")}},
-      {"interface_shear.preparation", false,
+      {"interface_shear.preparation",
+       false,
        "Sample preparation: the grains are placed small, grown to full size, then consolidated under the normal "
        "stress.",
        {key("initial_radius_fraction", number_t, number(s.initial_radius_fraction), "-", unit_half_open,
@@ -270,7 +306,8 @@ std::vector<TableDoc> interface_shear_tables(const scene::InterfaceShearSpec& s)
         key("inertial_number", number_t, number(s.preparation_inertial_number), "-", positive,
             "Growth rate once jammed, as an inertial number, which also caps the servo's speed then."),
         key("expected_porosity", number_t, number(s.expected_porosity), "-", unit_open,
-            "The porosity preparation reaches when `sample.porosity` is out of its reach: it sets the number of grains."),
+            "The porosity preparation reaches when `sample.porosity` is out of its reach: it sets the number of "
+            "grains."),
         key("expansion_stress_factor", number_t, number(s.expansion_stress_factor), "-", ">= 1",
             "Growth stops early when the mean wall stress reaches this multiple of `normal_stress`."),
         key("consolidation_tolerance", number_t, number(s.consolidation_tolerance), "-", positive,
@@ -287,7 +324,9 @@ std::vector<TableDoc> interface_shear_tables(const scene::InterfaceShearSpec& s)
 
 std::vector<TableDoc> sweep_tables(const Sweep& w) {
   return {
-      {"sweep", false, "The base scene, and what every case sets and what the cases vary.",
+      {"sweep",
+       false,
+       "The base scene, and what every case sets and what the cases vary.",
        {key("name", string_t, words("the file's stem"), "-", any,
             "The sweep's name, in its records and as the Slurm job's name."),
         key("title", string_t, words("`name`"), "-", any, "A title for figures and reports."),
@@ -296,19 +335,24 @@ std::vector<TableDoc> sweep_tables(const Sweep& w) {
         key("threads", integer_t, integer(w.threads), "-", "[1, 4096]",
             "Threads per case (`interphase sweep --threads` overrides it)."),
         key("set", table_t, words("none"), "-", "scene keys",
-            "Overrides for every case: scene keys (dotted, or as nested tables) and their values, as `--set` takes them."),
+            "Overrides for every case: scene keys (dotted, or as nested tables) and their values, as `--set` takes "
+            "them."),
         key("vary", table_t, words("none: one case, `base`"), "-", "scene keys",
             "The varied scene keys, each with a list of values or a range (below); the cases are the product of the "
             "lists, the first key outermost, named `key=value,...` by the last component of each key.")}},
-      {"sweep.vary.KEY", false,
-       "A range of values for the varied key KEY, written `KEY = {from = 0.1, to = 0.5, step = 0.1}` in `[sweep.vary]`; "
+      {"sweep.vary.KEY",
+       false,
+       "A range of values for the varied key KEY, written `KEY = {from = 0.1, to = 0.5, step = 0.1}` in "
+       "`[sweep.vary]`; "
        "integers when `from`, `to` and `step` are.",
        {key("from", number_t, required, "KEY's", any, "The first value."),
         key("to", number_t, required, "KEY's", ">= from", "The last value (with `step`: the last one not beyond it)."),
         key("step", number_t, words("required: this or `count`"), "KEY's", positive, "The step between values."),
         key("count", integer_t, words("required: this or `step`"), "-", "[1, 100000]",
             "The number of values, evenly spaced from `from` to `to`.")}},
-      {"sweep.slurm", false, "What `interphase sweep --emit slurm` writes into the job-array script.",
+      {"sweep.slurm",
+       false,
+       "What `interphase sweep --emit slurm` writes into the job-array script.",
        {key("partition", string_t, string(w.slurm.partition), "-", any, "`#SBATCH --partition`; empty: none."),
         key("time", string_t, string(w.slurm.time), "-", any, "`#SBATCH --time` of each case; empty: none."),
         key("account", string_t, string(w.slurm.account), "-", any, "`#SBATCH --account`; empty: none."),
@@ -362,12 +406,13 @@ std::string scene_keys_markdown(const std::vector<FileDoc>& reference) {
   for (const FileDoc& f : reference) {
     md += "\n## " + f.title + "\n\n" + f.about + "\n";
     for (const TableDoc& t : f.tables) {
-      md += std::string("\n### `") + (t.array ? "[[" : "[") + t.path + (t.array ? "]]" : "]") + "`\n\n" + t.about + "\n\n";
+      md += std::string("\n### `") + (t.array ? "[[" : "[") + t.path + (t.array ? "]]" : "]") + "`\n\n" + t.about +
+            "\n\n";
       md += "| Key | Type | Default | Unit | Allowed | Meaning |\n|---|---|---|---|---|---|\n";
       for (const KeyDoc& k : t.keys) {
         const std::string value = k.literal ? std::string("`") + cell(k.value) + "`" : cell(k.value);
-        md += std::string("| `") + t.key_path(k) + "` | " + cell(k.type) + " | " + value + " | " + cell(k.unit) + " | " +
-              cell(k.allowed) + " | " + cell(k.meaning) + " |\n";
+        md += std::string("| `") + t.key_path(k) + "` | " + cell(k.type) + " | " + value + " | " + cell(k.unit) +
+              " | " + cell(k.allowed) + " | " + cell(k.meaning) + " |\n";
       }
     }
   }

@@ -15,9 +15,9 @@ namespace interphase::cli {
 
 /// One key of a table.
 struct KeyDoc {
-  std::string name;     ///< the key itself, e.g. "rt_d50"
-  std::string type;     ///< "number", "integer", "string", "boolean", "array of 2 numbers [x, y]", ...
-  std::string value;    ///< the default: a TOML value when `literal`, else words ("required", ...)
+  std::string name;   ///< the key itself, e.g. "rt_d50"
+  std::string type;   ///< "number", "integer", "string", "boolean", "array of 2 numbers [x, y]", ...
+  std::string value;  ///< the default: a TOML value when `literal`, else words ("required", ...)
   bool literal = true;
   std::string unit;     ///< "m", "Pa", "D50", ...; "-" for none
   std::string allowed;  ///< the range or the choices (Markdown)

@@ -14,7 +14,8 @@ extern "C" inline void raise_stop_flag(int) { stop_flag = 1; }
 /// Catches SIGINT and SIGTERM while it lives and puts the previous handlers back after.
 class StopRequest {
  public:
-  StopRequest() : int_(std::signal(SIGINT, detail::raise_stop_flag)), term_(std::signal(SIGTERM, detail::raise_stop_flag)) {
+  StopRequest()
+      : int_(std::signal(SIGINT, detail::raise_stop_flag)), term_(std::signal(SIGTERM, detail::raise_stop_flag)) {
     detail::stop_flag = 0;
   }
   StopRequest(const StopRequest&) = delete;

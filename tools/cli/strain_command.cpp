@@ -29,7 +29,6 @@ struct Length {
   bool in_d50;
 };
 
-
 Length parse_length(std::string_view option, std::string_view text) {
   const bool d50 = text.size() > 3 && (text.ends_with("d50") || text.ends_with("D50"));
   const std::string_view number = d50 ? text.substr(0, text.size() - 3) : text;
@@ -40,7 +39,8 @@ strain::Spacing parse_spacing(const std::string& text) {
   if (text.empty()) return strain::RelativeSpacing{};
   const auto comma = text.find(',');
   const Length dx = parse_length("--spacing", std::string_view(text).substr(0, comma));
-  const Length dy = comma == std::string::npos ? dx : parse_length("--spacing", std::string_view(text).substr(comma + 1));
+  const Length dy =
+      comma == std::string::npos ? dx : parse_length("--spacing", std::string_view(text).substr(comma + 1));
   if (dx.in_d50 != dy.in_d50)
     throw InputError("--spacing: give both spacings in m or both in D50, got \"" + text + "\"");
   if (dx.in_d50) return strain::RelativeSpacing{dx.value, dy.value};
@@ -58,15 +58,18 @@ strain::OSullivan2003 parse_support(const StrainArgs& args) {
   if (args.support.empty()) return m;
   if (args.method != "osullivan") throw InputError("--support: applies to --method osullivan only");
   const Length r = parse_length("--support", args.support);
-  if (r.in_d50) m.support_d50 = r.value;
-  else m.support = r.value;
+  if (r.in_d50)
+    m.support_d50 = r.value;
+  else
+    m.support = r.value;
   return m;
 }
 
 template <class Measure>
 strain::StrainField compute(const StrainArgs& args, const strain::Particles& ref, const strain::Particles& cur,
                             const strain::Grid& grid, double mask_ratio) {
-  if (args.method == "osullivan") return strain::compute_strain<Measure>(ref, cur, grid, parse_support(args), strain::Everywhere{}, mask_ratio);
+  if (args.method == "osullivan")
+    return strain::compute_strain<Measure>(ref, cur, grid, parse_support(args), strain::Everywhere{}, mask_ratio);
   return strain::compute_strain<Measure>(ref, cur, grid, strain::NearestRatio{}, strain::Everywhere{}, mask_ratio);
 }
 
@@ -83,7 +86,8 @@ CLI::App* add_strain_command(CLI::App& app, StrainArgs& args) {
       "strain",
       "Strain field from REF to CUR (Eqs. 3-1 to 3-4) on a grid over REF: writes FILE (grid CSV: "
       "x,y,owner,ux,uy,exx,eyy,exy,gamma_max,e_vol,e1,e2,theta1_deg,ratio,inside) and FILE.vti beside it");
-  cmd->add_option("REF", args.ref, "Reference snapshot: snapshot CSV (id,x,y,radius,rotation) or LAMMPS text dump")->required();
+  cmd->add_option("REF", args.ref, "Reference snapshot: snapshot CSV (id,x,y,radius,rotation) or LAMMPS text dump")
+      ->required();
   cmd->add_option("CUR", args.cur, "Current snapshot, same formats; particles matched by id")->required();
   cmd->add_option("--spacing", args.spacing,
                   "Grid spacing DX[,DY]: metres (0.00064,0.0007) or multiples of D50 (0.25d50); default 1 D50")
@@ -99,7 +103,8 @@ CLI::App* add_strain_command(CLI::App& app, StrainArgs& args) {
                   "LAMMPS dumps: the accumulated-rotation column (rad), or none for zero rotations")
       ->type_name("NAME")
       ->capture_default_str();
-  cmd->add_option("--out", args.out, "Grid CSV to write (the .vti goes beside it); default strain.csv in the current directory")
+  cmd->add_option("--out", args.out,
+                  "Grid CSV to write (the .vti goes beside it); default strain.csv in the current directory")
       ->type_name("FILE")
       ->capture_default_str();
   cmd->add_option("--mask-ratio", args.mask_ratio,
@@ -117,7 +122,8 @@ int run_strain(const StrainArgs& args, std::ostream& out) {
   const double mask_ratio = parse_mask_ratio(args.mask_ratio);
   (void)parse_support(args);
   const fs::path csv = args.out;
-  if (csv.extension() == ".vti") throw InputError("--out: names the grid CSV; its .vti is written beside it, got " + args.out);
+  if (csv.extension() == ".vti")
+    throw InputError("--out: names the grid CSV; its .vti is written beside it, got " + args.out);
   if (args.threads > 0) omp_set_num_threads(args.threads);
 
   const io::LammpsOptions lammps{args.rotation_column, {}};
@@ -127,8 +133,9 @@ int run_strain(const StrainArgs& args, std::ostream& out) {
   const strain::Particles p = strain::particles_of(ref.snapshot), q = strain::particles_of(aligned);
   if (p.size() == 0) throw InputError(ref.file + ": no particles");
   const strain::Grid grid = strain::grid_over(p, spacing);
-  const strain::StrainField field = args.measure == "small" ? compute<strain::SmallStrain>(args, p, q, grid, mask_ratio)
-                                                            : compute<strain::GreenStrain>(args, p, q, grid, mask_ratio);
+  const strain::StrainField field = args.measure == "small"
+                                        ? compute<strain::SmallStrain>(args, p, q, grid, mask_ratio)
+                                        : compute<strain::GreenStrain>(args, p, q, grid, mask_ratio);
 
   if (csv.has_parent_path()) fs::create_directories(csv.parent_path());
   io::write_grid_csv(csv, field);
@@ -142,9 +149,9 @@ int run_strain(const StrainArgs& args, std::ostream& out) {
       mean += g / static_cast<double>(inside);
       peak = std::max(peak, g);
     }
-  out << "strain: " << p.size() << " particles, grid " << grid.nx << " x " << grid.ny << " (dx " << mm(grid.dx) << ", dy "
-      << mm(grid.dy) << "), " << inside << " of " << grid.size() << " points inside; measure " << field.measure << ", method "
-      << field.method << "\n"
+  out << "strain: " << p.size() << " particles, grid " << grid.nx << " x " << grid.ny << " (dx " << mm(grid.dx)
+      << ", dy " << mm(grid.dy) << "), " << inside << " of " << grid.size() << " points inside; measure "
+      << field.measure << ", method " << field.method << "\n"
       << "gamma_max: mean " << mean << ", max " << peak << "\n"
       << "wrote " << csv.string() << " and " << io::vti_beside(csv).string() << "\n";
   return 0;

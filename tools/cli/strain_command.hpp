@@ -13,13 +13,13 @@ namespace interphase::cli {
 /// reported with the option's name and the reason.
 struct StrainArgs {
   std::string ref, cur;
-  std::string spacing;                    ///< "DX[,DY]", each in m or as a multiple of D50 ("0.25d50"); empty: 1 D50
-  std::string measure = "green";          ///< small | green
-  std::string method = "nearest";         ///< nearest | osullivan
+  std::string spacing;             ///< "DX[,DY]", each in m or as a multiple of D50 ("0.25d50"); empty: 1 D50
+  std::string measure = "green";   ///< small | green
+  std::string method = "nearest";  ///< nearest | osullivan
   std::string rotation_column = "rotation";
   std::string out = "strain.csv";
-  std::string mask_ratio;                 ///< empty: strain::default_mask_ratio; "inf": no automatic mask
-  std::string support;                    ///< O'Sullivan support radius, m or "Nd50"; empty: 3 D50
+  std::string mask_ratio;  ///< empty: strain::default_mask_ratio; "inf": no automatic mask
+  std::string support;     ///< O'Sullivan support radius, m or "Nd50"; empty: 3 D50
   int threads = 0;
 };
 

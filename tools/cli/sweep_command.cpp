@@ -81,7 +81,8 @@ void check_case_directories(const Sweep& sweep, const fs::path& out) {
     if (!fs::exists(record)) continue;
     const json was = read_json(record);
     if (was != case_record(sweep, k))
-      throw InputError(record.string() + ": the case directory holds a run of other settings (base scene or overrides) than " +
+      throw InputError(record.string() +
+                       ": the case directory holds a run of other settings (base scene or overrides) than " +
                        sweep.file.string() + " gives for case " + k.name + "; use another --out or remove it");
   }
 }
@@ -95,7 +96,8 @@ struct Running {
 
 /// Starts `interphase run` for case k (fresh, or --resume from its checkpoint), its output
 /// appended to run.log.
-Running launch(const Sweep& sweep, std::size_t index, const fs::path& out, int threads, const std::string& stop_at, bool figures) {
+Running launch(const Sweep& sweep, std::size_t index, const fs::path& out, int threads, const std::string& stop_at,
+               bool figures) {
   const SweepCase& k = sweep.cases[index];
   const fs::path dir = case_dir(out, k);
   fs::create_directories(dir);
@@ -110,7 +112,8 @@ Running launch(const Sweep& sweep, std::size_t index, const fs::path& out, int t
     argv.insert(argv.end(), {sweep.base.string(), "--out", dir.string()});
     for (const auto& o : k.overrides) argv.insert(argv.end(), {"--set", o});
   }
-  argv.insert(argv.end(), {"--threads", std::to_string(threads), "--no-progress", "--status-file", (dir / "status.json").string()});
+  argv.insert(argv.end(),
+              {"--threads", std::to_string(threads), "--no-progress", "--status-file", (dir / "status.json").string()});
   if (!stop_at.empty()) argv.insert(argv.end(), {"--stop-at", stop_at});
   if (!figures) argv.push_back("--no-figures");
 
@@ -162,7 +165,8 @@ CaseProgress progress_of(const Sweep& sweep, const fs::path& out, const Running&
   const SweepCase& k = sweep.cases[r.index];
   const auto s = read_run_status(case_dir(out, k) / "status.json");
   if (!s || s->stage == "preparing" || !(s->of_mm > 0.0)) return {k.name + " (preparing)", 0.0};
-  return {k.name + " (" + mm_label(s->shear_mm) + " of " + mm_label(s->of_mm) + " mm)", std::min(1.0, s->shear_mm / s->of_mm)};
+  return {k.name + " (" + mm_label(s->shear_mm) + " of " + mm_label(s->of_mm) + " mm)",
+          std::min(1.0, s->shear_mm / s->of_mm)};
 }
 
 // ---- summary.csv ---------------------------------------------------------------------------
@@ -190,7 +194,8 @@ const json& at_path(const json& j, const std::vector<const char*>& path) {
 
 /// A TOML literal as a CSV cell: strings unquoted.
 std::string value_cell(const std::string& literal) {
-  if (literal.size() >= 2 && literal.front() == '"' && literal.back() == '"') return literal.substr(1, literal.size() - 2);
+  if (literal.size() >= 2 && literal.front() == '"' && literal.back() == '"')
+    return literal.substr(1, literal.size() - 2);
   return literal;
 }
 
@@ -203,14 +208,17 @@ std::string csv_field(const std::string& s) {
 
 /// "finished", "stopped at 2.00 mm", "running", "failed (exit 3)" or "not run".
 std::string status_of_case(const fs::path& dir) {
-  if (const json f = read_json(dir / "failed.json"); f.is_object()) return "failed (exit " + cell(f.value("exit_status", json())) + ")";
+  if (const json f = read_json(dir / "failed.json"); f.is_object())
+    return "failed (exit " + cell(f.value("exit_status", json())) + ")";
   switch (state_of(dir)) {
-    case CaseState::finished: return "finished";
+    case CaseState::finished:
+      return "finished";
     case CaseState::interrupted: {
       const auto s = read_run_status(dir / "status.json");
       return s ? "stopped at " + mm_label(s->shear_mm) + " mm" : "stopped";
     }
-    case CaseState::fresh: break;
+    case CaseState::fresh:
+      break;
   }
   return fs::exists(dir / "run.log") ? "incomplete" : "not run";
 }
@@ -288,7 +296,8 @@ void collect(const Sweep& sweep, const fs::path& out, bool figures, std::ostream
 
 Sweep read_recorded_sweep(const fs::path& out) {
   const fs::path record = out / "sweep.json";
-  if (!fs::exists(record)) throw InputError(record.string() + ": no such file; is " + out.string() + " the --out of a sweep?");
+  if (!fs::exists(record))
+    throw InputError(record.string() + ": no such file; is " + out.string() + " the --out of a sweep?");
   const json j = read_json(record);
   if (!j.is_object()) throw InputError(record.string() + ": not valid JSON");
   return sweep_from_json(j, record.string());
@@ -296,7 +305,8 @@ Sweep read_recorded_sweep(const fs::path& out) {
 
 // ---- Slurm ---------------------------------------------------------------------------------
 
-void emit_slurm(const Sweep& sweep, const fs::path& out, int threads, const std::string& stop_at, std::ostream& report) {
+void emit_slurm(const Sweep& sweep, const fs::path& out, int threads, const std::string& stop_at,
+                std::ostream& report) {
   const fs::path dir = fs::absolute(out);
   const fs::path slurm = dir / "slurm";
   fs::create_directories(slurm);
@@ -319,12 +329,13 @@ void emit_slurm(const Sweep& sweep, const fs::path& out, int threads, const std:
     << shell_quote(dir.string()) << " --case \"$SLURM_ARRAY_TASK_ID\" --threads \"${SLURM_CPUS_PER_TASK:-" << threads
     << "}\" --no-progress" << (stop_at.empty() ? "" : " --stop-at " + shell_quote(stop_at)) << "\n";
   std::string cases;
-  for (std::size_t i = 0; i < sweep.cases.size(); ++i) cases += std::to_string(i) + "," + csv_field(sweep.cases[i].name) + "\n";
+  for (std::size_t i = 0; i < sweep.cases.size(); ++i)
+    cases += std::to_string(i) + "," + csv_field(sweep.cases[i].name) + "\n";
   io::write_file_atomically(slurm / "cases.csv", "task,case\n" + cases);
   io::write_file_atomically(slurm / "sweep.sbatch", s.str());
   fs::permissions(slurm / "sweep.sbatch", fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add);
-  report << "wrote " << (slurm / "sweep.sbatch").string() << " (" << sweep.cases.size() << " array tasks, "
-         << threads << (threads == 1 ? " CPU" : " CPUs") << " each) and " << (slurm / "cases.csv").string() << "\n"
+  report << "wrote " << (slurm / "sweep.sbatch").string() << " (" << sweep.cases.size() << " array tasks, " << threads
+         << (threads == 1 ? " CPU" : " CPUs") << " each) and " << (slurm / "cases.csv").string() << "\n"
          << "submit with: sbatch " << (slurm / "sweep.sbatch").string() << "\n"
          << "then gather the results with: interphase sweep --collect " << dir.string() << "\n";
 }
@@ -332,12 +343,15 @@ void emit_slurm(const Sweep& sweep, const fs::path& out, int threads, const std:
 }  // namespace
 
 CLI::App* add_sweep_command(CLI::App& app, SweepArgs& args) {
-  CLI::App* sweep = app.add_subcommand("sweep", "Run the cases of a sweep file (a parametric study), N at a time, resumable");
+  CLI::App* sweep =
+      app.add_subcommand("sweep", "Run the cases of a sweep file (a parametric study), N at a time, resumable");
   CLI::Option* file = sweep->add_option("SWEEP", args.sweep_file, "The sweep file (TOML)");
   CLI::Option* collect =
-      sweep->add_option("--collect", args.collect, "Gather the results of the sweep in DIR (summary.csv, figures)")->type_name("DIR");
+      sweep->add_option("--collect", args.collect, "Gather the results of the sweep in DIR (summary.csv, figures)")
+          ->type_name("DIR");
   CLI::Option* report =
-      sweep->add_option("--report", args.report, "Write DIR/REPRODUCTION.md from the sweeps in DIR's subdirectories")->type_name("DIR");
+      sweep->add_option("--report", args.report, "Write DIR/REPRODUCTION.md from the sweeps in DIR's subdirectories")
+          ->type_name("DIR");
   file->excludes(collect);
   file->excludes(report);
   collect->excludes(report);
@@ -345,10 +359,14 @@ CLI::App* add_sweep_command(CLI::App& app, SweepArgs& args) {
   sweep->add_option("--jobs", args.jobs, "Cases run at once")->check(CLI::Range(1, 4096))->capture_default_str();
   sweep->add_option("--threads", args.threads, "Threads per case (default: the sweep file's threads, else 1)")
       ->check(CLI::Range(1, 4096));
-  sweep->add_option("--stop-at", args.stop_at, "Stop every case at this shear displacement (mm), with a checkpoint")->type_name("MM");
-  sweep->add_option("--case", args.case_index, "Run only case I (0-based, as $SLURM_ARRAY_TASK_ID) and return its exit status")
+  sweep->add_option("--stop-at", args.stop_at, "Stop every case at this shear displacement (mm), with a checkpoint")
+      ->type_name("MM");
+  sweep
+      ->add_option("--case", args.case_index,
+                   "Run only case I (0-based, as $SLURM_ARRAY_TASK_ID) and return its exit status")
       ->check(CLI::NonNegativeNumber);
-  sweep->add_option("--emit", args.emit, "Write a job script instead of running: slurm (a job array, one task per case)")
+  sweep
+      ->add_option("--emit", args.emit, "Write a job script instead of running: slurm (a job array, one task per case)")
       ->check(CLI::IsMember({"slurm"}));
   sweep->add_flag("--no-progress", args.no_progress, "Do not print a progress line on stderr");
   sweep->add_flag("--no-figures", args.no_figures, "Draw no figures (the cases' or the sweep's)");
@@ -370,17 +388,20 @@ int run_sweep(const SweepArgs& args, std::ostream& out) {
         collect(read_recorded_sweep(entry.path()), entry.path(), false, out);
         ++found;
       }
-    if (found == 0) throw InputError("--report: " + dir.string() + " holds no sweep (no subdirectory with a sweep.json)");
+    if (found == 0)
+      throw InputError("--report: " + dir.string() + " holds no sweep (no subdirectory with a sweep.json)");
     return run_plot_script("reproduction.py", dir, out) ? 0 : exit_internal;
   }
   if (args.sweep_file.empty()) throw InputError("sweep: a SWEEP file, --collect DIR or --report DIR is required");
   std::string stop_at;
-  if (!args.stop_at.empty()) stop_at = std::to_string(positive_option_number("--stop-at", args.stop_at, "a shear displacement in mm"));
+  if (!args.stop_at.empty())
+    stop_at = std::to_string(positive_option_number("--stop-at", args.stop_at, "a shear displacement in mm"));
   const Sweep sweep = load_sweep(args.sweep_file);
   const int threads = args.threads > 0 ? args.threads : sweep.threads;
   if (args.case_index >= 0 && static_cast<std::size_t>(args.case_index) >= sweep.cases.size())
     throw InputError("--case: " + std::to_string(args.case_index) + " is out of range: " + args.sweep_file + " has " +
-                     std::to_string(sweep.cases.size()) + " cases (0 to " + std::to_string(sweep.cases.size() - 1) + ")");
+                     std::to_string(sweep.cases.size()) + " cases (0 to " + std::to_string(sweep.cases.size() - 1) +
+                     ")");
   const fs::path dir = args.out_dir;
   check_case_directories(sweep, dir);
   fs::create_directories(dir / "cases");
@@ -395,14 +416,15 @@ int run_sweep(const SweepArgs& args, std::ostream& out) {
   std::size_t already = 0;
   for (std::size_t i = 0; i < sweep.cases.size(); ++i) {
     if (args.case_index >= 0 && i != static_cast<std::size_t>(args.case_index)) continue;
-    if (state_of(case_dir(dir, sweep.cases[i])) == CaseState::finished && !fs::exists(case_dir(dir, sweep.cases[i]) / "failed.json"))
+    if (state_of(case_dir(dir, sweep.cases[i])) == CaseState::finished &&
+        !fs::exists(case_dir(dir, sweep.cases[i]) / "failed.json"))
       ++already;
     else
       queue.push_back(i);
   }
-  out << "sweep " << sweep.name << ": " << sweep.cases.size() << (sweep.cases.size() == 1 ? " case" : " cases") << " in "
-      << (dir / "cases").string() << ", " << already << " already finished, " << queue.size() << " to run, " << args.jobs
-      << " at a time, " << threads << (threads == 1 ? " thread" : " threads") << " each\n"
+  out << "sweep " << sweep.name << ": " << sweep.cases.size() << (sweep.cases.size() == 1 ? " case" : " cases")
+      << " in " << (dir / "cases").string() << ", " << already << " already finished, " << queue.size() << " to run, "
+      << args.jobs << " at a time, " << threads << (threads == 1 ? " thread" : " threads") << " each\n"
       << std::flush;
 
   const StopRequest interrupt;
@@ -435,13 +457,15 @@ int run_sweep(const SweepArgs& args, std::ostream& out) {
       ++done;
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - it->started).count();
       if (code != 0 && code != exit_interrupted) {
-        io::write_file_atomically(cdir / "failed.json", json{{"exit_status", code}, {"log", (cdir / "run.log").string()}}.dump(2) + "\n");
+        io::write_file_atomically(cdir / "failed.json",
+                                  json{{"exit_status", code}, {"log", (cdir / "run.log").string()}}.dump(2) + "\n");
         progress.finish();
-        std::cerr << "interphase: sweep: case " << k.name << " failed (exit status " << code << ") after " << static_cast<long>(seconds)
-                  << " s; the end of " << (cdir / "run.log").string() << ":\n"
+        std::cerr << "interphase: sweep: case " << k.name << " failed (exit status " << code << ") after "
+                  << static_cast<long>(seconds) << " s; the end of " << (cdir / "run.log").string() << ":\n"
                   << tail_of(cdir / "run.log", 8);
       } else {
-        out << "case " << k.name << ": " << status_of_case(cdir) << " (" << static_cast<long>(seconds) << " s)\n" << std::flush;
+        out << "case " << k.name << ": " << status_of_case(cdir) << " (" << static_cast<long>(seconds) << " s)\n"
+            << std::flush;
       }
       it = running.erase(it);
     }
@@ -453,15 +477,18 @@ int run_sweep(const SweepArgs& args, std::ostream& out) {
       notes += " " + p.note;
     }
     progress.report(total > 0.0 ? fraction / total : 1.0, [&] {
-      return std::to_string(done) + " of " + std::to_string(queue.size()) + " cases done" + (notes.empty() ? "" : ", running:" + notes);
+      return std::to_string(done) + " of " + std::to_string(queue.size()) + " cases done" +
+             (notes.empty() ? "" : ", running:" + notes);
     });
   }
   progress.finish();
 
   int worst = 0;
   for (const auto& [index, code] : exits)
-    if (code != 0 && code != exit_interrupted) worst = code == exit_unstable || worst == exit_unstable ? exit_unstable : exit_internal;
-  if (args.case_index >= 0) return interrupt.requested() ? exit_interrupted : (exits.empty() ? 0 : exits.begin()->second);
+    if (code != 0 && code != exit_interrupted)
+      worst = code == exit_unstable || worst == exit_unstable ? exit_unstable : exit_internal;
+  if (args.case_index >= 0)
+    return interrupt.requested() ? exit_interrupted : (exits.empty() ? 0 : exits.begin()->second);
   collect(sweep, dir, figures, out);
   if (interrupt.requested()) {
     std::cerr << "interphase: sweep interrupted; the running cases wrote checkpoints. Continue with the same command: "

@@ -112,26 +112,32 @@ std::vector<Value> values_of(const Ctx& c, const Leaf& leaf, const std::string& 
   std::vector<Value> out;
   if (const auto* a = leaf.node->as_array()) {
     if (a->empty()) c.fail(leaf.node, path, "an empty list gives no cases");
-    for (std::size_t i = 0; i < a->size(); ++i) out.push_back({literal_of(c, (*a)[i], index_path(path, i)), label_of((*a)[i])});
+    for (std::size_t i = 0; i < a->size(); ++i)
+      out.push_back({literal_of(c, (*a)[i], index_path(path, i)), label_of((*a)[i])});
     return out;
   }
   const auto* t = leaf.node->as_table();
   if (t == nullptr)
-    c.fail(leaf.node, path, "expected a list of values or a range {from, to, step} or {from, to, count}, got " + describe(*leaf.node) +
-                                " (a value for every case belongs in [sweep.set])");
+    c.fail(leaf.node, path,
+           "expected a list of values or a range {from, to, step} or {from, to, count}, got " + describe(*leaf.node) +
+               " (a value for every case belongs in [sweep.set])");
   const Table range(c, *t, path, range_keys);
   const double from = range.req("from", range.num(any_number));
   const double to = range.req("to", range.num(any_number));
   if (to < from) range.fail("to", "must be >= from (" + fmt(from) + "), got " + fmt(to));
   const auto step = range.opt("step", range.num(positive));
   const auto count = range.opt("count", range.integer({1, static_cast<std::int64_t>(max_cases)}));
-  if (step.has_value() == count.has_value()) range.fail(step ? "count" : "step", "give either step or count, not both or neither");
-  const bool integers = t->get("from")->is_integer() && t->get("to")->is_integer() && (!step || t->get("step")->is_integer());
+  if (step.has_value() == count.has_value())
+    range.fail(step ? "count" : "step", "give either step or count, not both or neither");
+  const bool integers =
+      t->get("from")->is_integer() && t->get("to")->is_integer() && (!step || t->get("step")->is_integer());
   std::vector<double> xs;
   if (step) {
     const double n = std::floor((to - from) / *step * (1.0 + 1e-12) + 1e-9);
-    if (n + 1.0 > static_cast<double>(max_cases)) range.fail("step", "gives more than " + std::to_string(max_cases) + " values");
-    for (std::int64_t k = 0; k <= static_cast<std::int64_t>(n); ++k) xs.push_back(from + static_cast<double>(k) * *step);
+    if (n + 1.0 > static_cast<double>(max_cases))
+      range.fail("step", "gives more than " + std::to_string(max_cases) + " values");
+    for (std::int64_t k = 0; k <= static_cast<std::int64_t>(n); ++k)
+      xs.push_back(from + static_cast<double>(k) * *step);
   } else {
     for (std::int64_t k = 0; k < *count; ++k)
       xs.push_back(*count == 1 ? from : from + (to - from) * static_cast<double>(k) / static_cast<double>(*count - 1));
@@ -168,7 +174,8 @@ Sweep load_sweep(const fs::path& file) {
   const Table top(c, root, "", sweep_top_keys);
   const toml::node* sweep_node = top.get("sweep");
   if (sweep_node == nullptr || !sweep_node->is_table())
-    c.fail(sweep_node, "sweep", sweep_node == nullptr ? "missing table [sweep]" : "expected a table, got " + describe(*sweep_node));
+    c.fail(sweep_node, "sweep",
+           sweep_node == nullptr ? "missing table [sweep]" : "expected a table, got " + describe(*sweep_node));
   const Table s = top.table("sweep", sweep_keys);
 
   Sweep sweep;
@@ -185,12 +192,14 @@ Sweep load_sweep(const fs::path& file) {
   sweep.slurm.account = slurm.opt("account", slurm.str()).value_or("");
   if (const toml::node* d = slurm.get("directives")) {
     const auto& a = to_array(c, *d, slurm.path("directives"), "an array of strings");
-    for (std::size_t i = 0; i < a.size(); ++i) sweep.slurm.directives.push_back(to_string(c, a[i], index_path(slurm.path("directives"), i)));
+    for (std::size_t i = 0; i < a.size(); ++i)
+      sweep.slurm.directives.push_back(to_string(c, a[i], index_path(slurm.path("directives"), i)));
   }
 
   std::vector<std::string> fixed;
   if (const toml::node* set = s.get("set")) {
-    if (!set->is_table()) c.fail(set, s.path("set"), "expected a table of scene keys and values, got " + describe(*set));
+    if (!set->is_table())
+      c.fail(set, s.path("set"), "expected a table of scene keys and values, got " + describe(*set));
     std::vector<Leaf> leaves;
     flatten(*set->as_table(), "", false, leaves);
     sort_by_line(leaves);
@@ -202,7 +211,8 @@ Sweep load_sweep(const fs::path& file) {
   std::vector<Leaf> varied;
   std::vector<std::vector<Value>> values;
   if (const toml::node* vary = s.get("vary")) {
-    if (!vary->is_table()) c.fail(vary, s.path("vary"), "expected a table of scene keys and their values, got " + describe(*vary));
+    if (!vary->is_table())
+      c.fail(vary, s.path("vary"), "expected a table of scene keys and their values, got " + describe(*vary));
     flatten(*vary->as_table(), "", true, varied);
     sort_by_line(varied);
     std::size_t product = 1;
@@ -213,7 +223,8 @@ Sweep load_sweep(const fs::path& file) {
       values.push_back(values_of(c, l, path));
       sweep.varied.push_back(l.key);
       product *= values.back().size();
-      if (product > max_cases) c.fail(l.node, path, "the sweep would have more than " + std::to_string(max_cases) + " cases");
+      if (product > max_cases)
+        c.fail(l.node, path, "the sweep would have more than " + std::to_string(max_cases) + " cases");
     }
   }
 
@@ -232,7 +243,8 @@ Sweep load_sweep(const fs::path& file) {
     }
     if (k.name.empty()) k.name = "base";
     if (!seen.insert(k.name).second)
-      c.fail(s.get("vary"), s.path("vary"), "two cases would share the directory name " + quote(k.name) + "; give distinct values");
+      c.fail(s.get("vary"), s.path("vary"),
+             "two cases would share the directory name " + quote(k.name) + "; give distinct values");
     sweep.cases.push_back(std::move(k));
     more = false;
     for (std::size_t v = values.size(); v-- > 0;) {
@@ -249,7 +261,8 @@ Sweep load_sweep(const fs::path& file) {
     const SweepCase& k = sweep.cases[i];
     try {
       const scene::SceneSpec spec = load_scene(sweep.base, k.overrides);
-      if (!spec.interface_shear) throw InputError(sweep.base.string() + ": not an interface shear scene (no [interface_shear] table)");
+      if (!spec.interface_shear)
+        throw InputError(sweep.base.string() + ": not an interface shear scene (no [interface_shear] table)");
     } catch (const InputError& e) {
       const toml::node* at_node = sweep.varied.empty() ? s.get("base") : s.get("vary");
       c.fail(at_node != nullptr ? at_node : s.get("base"), "case " + k.name, e.what());
@@ -260,20 +273,27 @@ Sweep load_sweep(const fs::path& file) {
 
 std::map<std::string, std::vector<std::string_view>> sweep_known_keys() {
   const auto list = [](Keys keys) { return std::vector<std::string_view>(keys.begin(), keys.end()); };
-  return {{"", list(sweep_top_keys)}, {"sweep", list(sweep_keys)}, {"sweep.slurm", list(slurm_keys)}, {"sweep.vary.KEY", list(range_keys)}};
+  return {{"", list(sweep_top_keys)},
+          {"sweep", list(sweep_keys)},
+          {"sweep.slurm", list(slurm_keys)},
+          {"sweep.vary.KEY", list(range_keys)}};
 }
 
 nlohmann::json sweep_json(const Sweep& sweep) {
   nlohmann::json cases = nlohmann::json::array();
-  for (const auto& k : sweep.cases) cases.push_back({{"name", k.name}, {"values", k.values}, {"overrides", k.overrides}});
+  for (const auto& k : sweep.cases)
+    cases.push_back({{"name", k.name}, {"values", k.values}, {"overrides", k.overrides}});
   return {{"sweep_file", sweep.file.string()},
           {"base", sweep.base.string()},
           {"name", sweep.name},
           {"title", sweep.title},
           {"threads", sweep.threads},
           {"varied", sweep.varied},
-          {"slurm", {{"partition", sweep.slurm.partition}, {"time", sweep.slurm.time}, {"account", sweep.slurm.account},
-                     {"directives", sweep.slurm.directives}}},
+          {"slurm",
+           {{"partition", sweep.slurm.partition},
+            {"time", sweep.slurm.time},
+            {"account", sweep.slurm.account},
+            {"directives", sweep.slurm.directives}}},
           {"cases", std::move(cases)}};
 }
 
@@ -287,8 +307,8 @@ Sweep sweep_from_json(const nlohmann::json& j, const std::string& where) {
     s.threads = j.at("threads").get<int>();
     s.varied = j.at("varied").get<std::vector<std::string>>();
     const auto& slurm = j.at("slurm");
-    s.slurm = {slurm.at("partition").get<std::string>(), slurm.at("time").get<std::string>(), slurm.at("account").get<std::string>(),
-               slurm.at("directives").get<std::vector<std::string>>()};
+    s.slurm = {slurm.at("partition").get<std::string>(), slurm.at("time").get<std::string>(),
+               slurm.at("account").get<std::string>(), slurm.at("directives").get<std::vector<std::string>>()};
     for (const auto& k : j.at("cases"))
       s.cases.push_back({k.at("name").get<std::string>(), k.at("values").get<std::vector<std::string>>(),
                          k.at("overrides").get<std::vector<std::string>>()});

@@ -30,7 +30,7 @@ struct Sweep {
   std::filesystem::path file;  ///< the sweep file, absolute
   std::filesystem::path base;  ///< the base scene, absolute
   std::string name, title;
-  int threads = 1;  ///< per case
+  int threads = 1;                  ///< per case
   std::vector<std::string> varied;  ///< dotted scene keys, in the file's order
   std::vector<SweepCase> cases;
   SlurmOptions slurm;

@@ -210,16 +210,13 @@ struct Ctx {
 struct Range {
   double lo = -inf, hi = inf;
   bool lo_open = false, hi_open = false;
-  bool contains(double v) const {
-    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
-  }
+  bool contains(double v) const { return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi); }
   std::string text() const {
     if (hi == inf) {
       if (lo == 0.0 && lo_open) return "must be positive";
       return std::string("must be ") + (lo_open ? "> " : ">= ") + fmt(lo);
     }
-    return std::string("must be in ") + (lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) +
-           (hi_open ? ")" : "]");
+    return std::string("must be in ") + (lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) + (hi_open ? ")" : "]");
   }
 };
 constexpr Range any_number{};
@@ -274,8 +271,7 @@ inline bool to_bool(const Ctx& c, const toml::node& n, std::string_view path) {
   return b->get();
 }
 
-inline const toml::array& to_array(const Ctx& c, const toml::node& n, std::string_view path,
-                            std::string_view what) {
+inline const toml::array& to_array(const Ctx& c, const toml::node& n, std::string_view path, std::string_view what) {
   const auto* a = n.as_array();
   if (a == nullptr) c.fail(&n, path, "expected " + std::string(what) + ", got " + describe(n));
   return *a;
@@ -285,13 +281,11 @@ inline std::array<double, 2> to_vec2(const Ctx& c, const toml::node& n, std::str
   constexpr std::string_view what = "an array of 2 numbers [x, y]";
   const auto& a = to_array(c, n, path, what);
   if (a.size() != 2) c.fail(&n, path, "expected " + std::string(what) + ", got " + describe(n));
-  return {to_number(c, a[0], index_path(path, 0), any_number),
-          to_number(c, a[1], index_path(path, 1), any_number)};
+  return {to_number(c, a[0], index_path(path, 0), any_number), to_number(c, a[1], index_path(path, 1), any_number)};
 }
 
 /// "auto" (-> nullopt) or a number in r.
-inline std::optional<double> to_auto_or_number(const Ctx& c, const toml::node& n, std::string_view path,
-                                        Range r) {
+inline std::optional<double> to_auto_or_number(const Ctx& c, const toml::node& n, std::string_view path, Range r) {
   if (const auto* s = n.as_string()) {
     if (s->get() == "auto") return std::nullopt;
     c.fail(&n, path, "expected \"auto\" or a number, got " + describe(n));
@@ -307,8 +301,7 @@ struct Choice {
 };
 
 template <class E, std::size_t N>
-E to_choice(const Ctx& c, const toml::node& n, std::string_view path,
-            const std::array<Choice<E>, N>& options) {
+E to_choice(const Ctx& c, const toml::node& n, std::string_view path, const std::array<Choice<E>, N>& options) {
   const std::string s = to_string(c, n, path);
   std::array<std::string_view, N> names{};
   for (std::size_t i = 0; i < N; ++i) {
@@ -321,7 +314,7 @@ E to_choice(const Ctx& c, const toml::node& n, std::string_view path,
 }
 
 inline std::size_t find_material(const Ctx& c, const toml::node* at, std::string_view path,
-                          const std::vector<scene::MaterialSpec>& materials, std::string_view name) {
+                                 const std::vector<scene::MaterialSpec>& materials, std::string_view name) {
   std::vector<std::string_view> names;
   for (std::size_t i = 0; i < materials.size(); ++i) {
     if (materials[i].name == name) return i;
@@ -360,9 +353,8 @@ class Table {
     if (first != nullptr) {
       const bool is_table = first->is_table() || first->is_array_of_tables();
       c_->fail(first, this->path(first_key),
-               std::string(is_table ? "unknown table" : "unknown key") + suggest(first_key, known_) +
-                   " (known " + (path_.empty() ? "top-level tables" : "keys here") + ": " +
-                   join(known_) + ")");
+               std::string(is_table ? "unknown table" : "unknown key") + suggest(first_key, known_) + " (known " +
+                   (path_.empty() ? "top-level tables" : "keys here") + ": " + join(known_) + ")");
     }
   }
 
@@ -409,9 +401,7 @@ class Table {
   }
   template <class E, std::size_t N>
   auto choice(const std::array<Choice<E>, N>& options) const {
-    return [c = c_, &options](const toml::node& n, const std::string& p) {
-      return to_choice(*c, n, p, options);
-    };
+    return [c = c_, &options](const toml::node& n, const std::string& p) { return to_choice(*c, n, p, options); };
   }
   auto material(const std::vector<scene::MaterialSpec>& materials) const {
     return [c = c_, &materials](const toml::node& n, const std::string& p) {
@@ -482,8 +472,8 @@ inline toml::table parse_file(const Ctx& c, std::string_view what) {
   try {
     return toml::parse(*text, std::string_view(c.file));
   } catch (const toml::parse_error& e) {
-    throw InputError(c.file + ":" + std::to_string(e.source().begin.line) + ":" + std::to_string(e.source().begin.column) +
-                     ": TOML syntax error: " + std::string(e.description()));
+    throw InputError(c.file + ":" + std::to_string(e.source().begin.line) + ":" +
+                     std::to_string(e.source().begin.column) + ": TOML syntax error: " + std::string(e.description()));
   }
 }
 

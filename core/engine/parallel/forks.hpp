@@ -79,7 +79,8 @@ inline void World<Model, Precision>::compute_forces(double half_kick) {
 /// thread adds the same largest growth to its copy of growth_since_rebuild_).
 template <class Model, PrecisionPolicy Precision>
 template <class BeforeWallsMove>
-inline auto World<Model, Precision>::run_between_rebuilds(std::int64_t steps, double growth, BeforeWallsMove& before_walls_move) -> RegionEnd {
+inline auto World<Model, Precision>::run_between_rebuilds(std::int64_t steps, double growth,
+                                                          BeforeWallsMove& before_walls_move) -> RegionEnd {
   const ForcePass f = force_pass();
   const int threads = ready_threads();
   const bool grows = growth != 1.0;

@@ -25,7 +25,8 @@ inline void World<Model, Precision>::join_region_wall_contacts(int slot, bool st
 /// (as the largest of them and what it holds already).
 template <class Model, PrecisionPolicy Precision>
 template <class Masses>
-INTERPHASE_ALWAYS_INLINE inline void World<Model, Precision>::begin_step_of(IndexRange share, const Masses& masses, double growth, DriftSlot& slot) {
+INTERPHASE_ALWAYS_INLINE inline void World<Model, Precision>::begin_step_of(IndexRange share, const Masses& masses,
+                                                                            double growth, DriftSlot& slot) {
   if (growth != 1.0) slot.grown = std::max(slot.grown, scale_radii_of(share, growth));
   slot.squared_bits = std::max(slot.squared_bits, kick_and_drift<true>(share, masses, 0.5 * dt_, dt_));
 }
@@ -37,7 +38,9 @@ INTERPHASE_ALWAYS_INLINE inline void World<Model, Precision>::begin_step_of(Inde
 /// ThreadBoundary's runs covering whole lines, no vector store then straddles two lines).
 template <class Model, PrecisionPolicy Precision>
 template <class Masses>
-INTERPHASE_ALWAYS_INLINE inline void World<Model, Precision>::kick_and_begin_next(IndexRange share, const Masses& masses, double next_growth, DriftSlot& slot) {
+INTERPHASE_ALWAYS_INLINE inline void World<Model, Precision>::kick_and_begin_next(IndexRange share,
+                                                                                  const Masses& masses,
+                                                                                  double next_growth, DriftSlot& slot) {
   constexpr std::size_t piece = 512;
   for (std::size_t b = share.begin; b < share.end;) {
     const IndexRange part{b, std::min(share.end, (b / piece + 1) * piece)};
@@ -54,7 +57,9 @@ template <class Model, PrecisionPolicy Precision>
 inline void World<Model, Precision>::find_boundary(IndexRange mine, IndexRange computed, ThreadBoundary& out) const {
   std::vector<std::int32_t>& boundary = out.particles;
   boundary.clear();
-  const auto outside = [&](std::int32_t k) { return static_cast<std::size_t>(k) < computed.begin || static_cast<std::size_t>(k) >= computed.end; };
+  const auto outside = [&](std::int32_t k) {
+    return static_cast<std::size_t>(k) < computed.begin || static_cast<std::size_t>(k) >= computed.end;
+  };
   for (std::size_t a = mine.begin; a < mine.end; ++a) {
     const std::int32_t first = neighbours_.own_begin(a), last = neighbours_.own_begin(a + 1);
     const auto reverse = neighbours_.reverse(a);
@@ -88,13 +93,17 @@ inline void World<Model, Precision>::find_boundary(IndexRange mine, IndexRange c
 /// sum_forces takes it, bit for bit. Returns the seconds it waited.
 /// The wall forces come from step `wall_slot` of the calling thread's scratch.
 template <class Model, PrecisionPolicy Precision>
-inline double World<Model, Precision>::end_step_of(const ForcePass& f, int thread, IndexRange mine, int wall_slot, const ThreadBoundary& boundary, double next_growth, DriftSlot& slot) {
-  const auto scratch = std::span<const WallScratch>(wall_scratch_).subspan(static_cast<std::size_t>(thread), f.walls ? 1 : 0);
+inline double World<Model, Precision>::end_step_of(const ForcePass& f, int thread, IndexRange mine, int wall_slot,
+                                                   const ThreadBoundary& boundary, double next_growth,
+                                                   DriftSlot& slot) {
+  const auto scratch =
+      std::span<const WallScratch>(wall_scratch_).subspan(static_cast<std::size_t>(thread), f.walls ? 1 : 0);
   const WallStep* walls = scratch.empty() ? nullptr : &scratch.front().steps[static_cast<std::size_t>(wall_slot)];
   DriftSlot next;
   with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE {
     // The boundary particles' forces too: theirs are taken again below.
-    finish_scattered_forces(mine, walls ? std::span<const ParticleWallForce>(walls->forces) : std::span<const ParticleWallForce>());
+    finish_scattered_forces(
+        mine, walls ? std::span<const ParticleWallForce>(walls->forces) : std::span<const ParticleWallForce>());
     f.masses.visit([&](const auto& m) INTERPHASE_ALWAYS_INLINE {
       std::size_t a = mine.begin;
       for (const IndexRange run : boundary.deferred) {
@@ -127,7 +136,9 @@ inline double World<Model, Precision>::end_step_of(const ForcePass& f, int threa
 /// With `scatter`, each block's results are also added to the forces of the share's
 /// particles (add_pair_forces), which kick_and_drift<true> restarted.
 template <class Model, PrecisionPolicy Precision>
-INTERPHASE_ALWAYS_INLINE inline std::size_t World<Model, Precision>::pair_phase(const ForcePass& f, int thread, IndexRange pair_share, WallPhase phase, bool scatter, double* turn_waited) {
+INTERPHASE_ALWAYS_INLINE inline std::size_t World<Model, Precision>::pair_phase(const ForcePass& f, int thread,
+                                                                                IndexRange pair_share, WallPhase phase,
+                                                                                bool scatter, double* turn_waited) {
   const WallStep* walls = f.walls ? &wall_contacts_of(thread, pair_share, phase) : nullptr;
   if (walls && phase.sums_in_turns && thread == 0) take_wall_turn(thread, *walls);
   const std::size_t pairs_end = pair_blocks_begin(f, pair_share.end);
@@ -178,7 +189,8 @@ inline auto World<Model, Precision>::wall_contacts_of(int thread, IndexRange sha
   const auto last = std::lower_bound(first, wall_candidate_particles_.end(), static_cast<std::int32_t>(share.end));
   for (auto q = first; q != last; ++q) {
     const auto k = static_cast<std::size_t>(*q);
-    wall_contacts_of(static_cast<std::size_t>(q - wall_candidate_particles_.begin()), out, local.found, springs_of(k, thread, phase));
+    wall_contacts_of(static_cast<std::size_t>(q - wall_candidate_particles_.begin()), out, local.found,
+                     springs_of(k, thread, phase));
   }
   return out;
 }
@@ -187,7 +199,8 @@ inline auto World<Model, Precision>::wall_contacts_of(int thread, IndexRange sha
 /// > 0, their half kick. Thread 0 first joins the wall contacts while the others sum; what
 /// the join writes is read by thread 0 alone until the next barrier.
 template <class Model, PrecisionPolicy Precision>
-INTERPHASE_ALWAYS_INLINE inline void World<Model, Precision>::sum_phase(const ForcePass& f, int thread, double half_kick) {
+INTERPHASE_ALWAYS_INLINE inline void World<Model, Precision>::sum_phase(const ForcePass& f, int thread,
+                                                                        double half_kick) {
   const int scratches = f.walls ? omp_get_num_threads() : 0;
   if (thread == 0) join_wall_contacts(scratches);
   const IndexRange mine = particle_balance_.share(f.particles);

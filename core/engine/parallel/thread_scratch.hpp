@@ -75,10 +75,11 @@ class WallForceCursor {
       : scratches_(scratches), slot_(static_cast<std::size_t>(slot)) {
     for (; scratch_ < scratches_.size(); ++scratch_) {
       const auto& f = forces(scratch_);
-      q_ = static_cast<std::size_t>(
-          std::lower_bound(f.begin(), f.end(), from,
-                           [](const ParticleWallForce& w, std::size_t a) { return static_cast<std::size_t>(w.particle) < a; }) -
-          f.begin());
+      q_ = static_cast<std::size_t>(std::lower_bound(f.begin(), f.end(), from,
+                                                     [](const ParticleWallForce& w, std::size_t a) {
+                                                       return static_cast<std::size_t>(w.particle) < a;
+                                                     }) -
+                                    f.begin());
       if (q_ < f.size()) return;
     }
   }

@@ -12,7 +12,9 @@ inline EnergyReport World<Model, Precision>::energy() const {
   const std::size_t n = size(), pairs = neighbours_.size();
   const std::size_t particle_blocks = (n + block - 1) / block, pair_blocks = (pairs + block - 1) / block;
   std::vector<EnergyReport> part(particle_blocks + pair_blocks);
-  const auto range = [&](std::size_t b, std::size_t end) { return IndexRange{b * block, std::min(end, (b + 1) * block)}; };
+  const auto range = [&](std::size_t b, std::size_t end) {
+    return IndexRange{b * block, std::min(end, (b + 1) * block)};
+  };
 #pragma omp parallel for schedule(static) if (std::max(n, pairs) >= parallel_threshold)
   for (std::size_t b = 0; b < part.size(); ++b)
     part[b] = b < particle_blocks ? particle_energy(range(b, n)) : pair_energy(range(b - particle_blocks, pairs));
@@ -96,7 +98,8 @@ inline ModeSteps World<Model, Precision>::mode_steps_at_force(double force) cons
     }
     for (const auto& w : walls_)
       for (const auto wm : w.segment_material)
-        for (const double ra : {rmin[a], rmax[a]}) consider(table_(a, static_cast<std::size_t>(wm)), a, ra, 0, 0.0, true);
+        for (const double ra : {rmin[a], rmax[a]})
+          consider(table_(a, static_cast<std::size_t>(wm)), a, ra, 0, 0.0, true);
   }
   return worst;
 }
@@ -189,14 +192,16 @@ inline double World<Model, Precision>::check_health(double max_overlap_fraction)
     const auto* r = store_.template data<field::Radius>();
     std::ostringstream s;
     s << "step " << steps_ << ": an overlap reached " << worst << " of the smaller radius of its contact (limit "
-      << max_overlap_fraction << "): particle " << id[deepest->i] << " (r = " << r[deepest->i] << " m at " << x[deepest->i] << ", "
-      << y[deepest->i] << ")";
+      << max_overlap_fraction << "): particle " << id[deepest->i] << " (r = " << r[deepest->i] << " m at "
+      << x[deepest->i] << ", " << y[deepest->i] << ")";
     if (deepest->wall >= 0)
       s << " against wall " << deepest->wall << " (" << walls_[static_cast<std::size_t>(deepest->wall)].name << ")";
     else
       s << " and particle " << id[deepest->j] << " (r = " << r[deepest->j] << " m)";
-    s << "; the critical step of the current contacts is " << current_mode_steps().critical() << " s against dt = " << dt_
-      << " s: lower time.safety or dt if that is close, else the load crushes the grains (softer than the forces on them)";
+    s << "; the critical step of the current contacts is " << current_mode_steps().critical()
+      << " s against dt = " << dt_
+      << " s: lower time.safety or dt if that is close, else the load crushes the grains (softer than the forces on "
+         "them)";
     throw InstabilityError(s.str());
   }
   return worst;
@@ -222,7 +227,8 @@ inline void World<Model, Precision>::for_each_contact(F&& f) const {
   for_each_touching_pair({0, neighbours_.size()}, [&](std::size_t k, std::size_t i, std::size_t j, double overlap) {
     f(pair_contact(k, i, j, overlap));
   });
-  for_each_touching_wall([&](const WallContact& c, std::size_t i, const SegmentContact& g) { f(wall_contact(c, i, g)); });
+  for_each_touching_wall(
+      [&](const WallContact& c, std::size_t i, const SegmentContact& g) { f(wall_contact(c, i, g)); });
 }
 
 template <class Model, PrecisionPolicy Precision>
@@ -241,7 +247,8 @@ inline double World<Model, Precision>::rolling_stiffness(const PairParams& p, do
 /// The critical steps of one contact's modes at s = sqrt(R* d), with the dashpots the
 /// model gives them (the same coefficients the kernels use).
 template <class Model, PrecisionPolicy Precision>
-inline ModeSteps World<Model, Precision>::modes_of(const PairParams& p, double s, double r_eff, const ContactBody& bi, const ContactBody& bj) const {
+inline ModeSteps World<Model, Precision>::modes_of(const PairParams& p, double s, double r_eff, const ContactBody& bi,
+                                                   const ContactBody& bj) const {
   const double k_n = Model::normal_slot::stiffness(p, s);
   const double k_t = friction_stiffness(p, s);
   const double k_r = rolling_stiffness(p, s, r_eff);
@@ -265,7 +272,8 @@ inline ModeSteps World<Model, Precision>::modes_of(const PairParams& p, double s
 
 /// Listed pair k of particles i and j, overlapping by `overlap` > 0, whole.
 template <class Model, PrecisionPolicy Precision>
-inline auto World<Model, Precision>::pair_contact(std::size_t k, std::size_t i, std::size_t j, double overlap) const -> TouchingContact {
+inline auto World<Model, Precision>::pair_contact(std::size_t k, std::size_t i, std::size_t j, double overlap) const
+    -> TouchingContact {
   const auto* r = store_.template data<field::Radius>();
   const auto* mat = store_.template data<field::Material>();
   return {table_(static_cast<std::size_t>(mat[i]), static_cast<std::size_t>(mat[j])),
@@ -283,10 +291,11 @@ inline auto World<Model, Precision>::pair_contact(std::size_t k, std::size_t i, 
 
 /// Wall contact c of particle i, touching as g says, whole.
 template <class Model, PrecisionPolicy Precision>
-inline auto World<Model, Precision>::wall_contact(const WallContact& c, std::size_t i, const SegmentContact& g) const -> TouchingContact {
+inline auto World<Model, Precision>::wall_contact(const WallContact& c, std::size_t i, const SegmentContact& g) const
+    -> TouchingContact {
   const double radius = store_.template data<field::Radius>()[i];
-  return {wall_pair_params(c, i), g.overlap, radius, radius, c.spring_t, c.spring_r, body_of(i, radius - g.overlap),
-          ContactBody{}, c.wall, i, i};
+  return {wall_pair_params(c, i),         g.overlap,     radius, radius, c.spring_t, c.spring_r,
+          body_of(i, radius - g.overlap), ContactBody{}, c.wall, i,      i};
 }
 
 /// pair(k, i, j, overlap) for every listed pair k in `pairs` whose particles i and j touch
@@ -323,7 +332,9 @@ inline void World<Model, Precision>::for_each_touching_wall(WallTouch&& wall) co
 
 /// How far particles i and j overlap (negative: the gap between them).
 template <class Model, PrecisionPolicy Precision>
-INTERPHASE_ALWAYS_INLINE inline double World<Model, Precision>::pair_overlap(const double* x, const double* y, const double* r, std::size_t i, std::size_t j) noexcept {
+INTERPHASE_ALWAYS_INLINE inline double World<Model, Precision>::pair_overlap(const double* x, const double* y,
+                                                                             const double* r, std::size_t i,
+                                                                             std::size_t j) noexcept {
   const double dx = x[j] - x[i], dy = y[j] - y[i];
   return r[i] + r[j] - std::sqrt(dx * dx + dy * dy);
 }
@@ -384,7 +395,8 @@ inline EnergyReport World<Model, Precision>::pair_energy(IndexRange pairs) const
 /// Adds a contact's elastic energies to `e`: the Hertz energy of its overlap, and
 /// F_s^2 / (2 k_t) of its tangential spring.
 template <class Model, PrecisionPolicy Precision>
-inline void World<Model, Precision>::add_elastic_energy(EnergyReport& e, const PairParams& p, double overlap, double r_eff, double spring_t) {
+inline void World<Model, Precision>::add_elastic_energy(EnergyReport& e, const PairParams& p, double overlap,
+                                                        double r_eff, double spring_t) {
   const double s = std::sqrt(r_eff * overlap);
   e.elastic_normal += Model::normal_slot::energy(p, overlap, s);
   if constexpr (Model::has_friction) {
@@ -397,7 +409,8 @@ inline void World<Model, Precision>::add_elastic_energy(EnergyReport& e, const P
 /// apart counting as 0: non-negative doubles order as their bit patterns do, and an integer
 /// max reduction vectorises with every compiler (see kick_and_drift).
 template <class Model, PrecisionPolicy Precision>
-INTERPHASE_ALWAYS_INLINE inline std::uint64_t World<Model, Precision>::overlap_ratio_bits(IndexRange pairs) const noexcept {
+INTERPHASE_ALWAYS_INLINE inline std::uint64_t World<Model, Precision>::overlap_ratio_bits(
+    IndexRange pairs) const noexcept {
   const auto* x = store_.template data<field::X>();
   const auto* y = store_.template data<field::Y>();
   const auto* r = store_.template data<field::Radius>();

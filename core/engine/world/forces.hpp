@@ -8,8 +8,13 @@ namespace interphase {
 
 template <class Model, PrecisionPolicy Precision>
 inline auto World<Model, Precision>::force_pass() -> ForcePass {
-  ForcePass f{size(), neighbours_.size(), kernel_particles(), {neighbours_.i(), neighbours_.j(), nullptr, nullptr},
-              {pair_fx_.data(), pair_fy_.data(), nullptr, nullptr}, particle_masses(), !walls_.empty()};
+  ForcePass f{size(),
+              neighbours_.size(),
+              kernel_particles(),
+              {neighbours_.i(), neighbours_.j(), nullptr, nullptr},
+              {pair_fx_.data(), pair_fy_.data(), nullptr, nullptr},
+              particle_masses(),
+              !walls_.empty()};
   if constexpr (Model::has_friction) f.kernel_pairs.spring_t = neighbours_.spring_t();
   if constexpr (Model::has_rolling) f.kernel_pairs.spring_r = neighbours_.spring_r();
   if constexpr (Model::needs_rotation) {
@@ -32,7 +37,8 @@ inline std::size_t World<Model, Precision>::pair_blocks_begin(const ForcePass& f
 /// the block is still in the first-level cache, instead of gathered from memory later through
 /// the reverse list, with a gather and two short loops a particle.
 template <class Model, PrecisionPolicy Precision>
-INTERPHASE_ALWAYS_INLINE inline void World<Model, Precision>::add_pair_forces(const ForcePass& f, IndexRange mine, std::size_t begin, std::size_t end) {
+INTERPHASE_ALWAYS_INLINE inline void World<Model, Precision>::add_pair_forces(const ForcePass& f, IndexRange mine,
+                                                                              std::size_t begin, std::size_t end) {
   double* const fx = store_.template data<field::FX>();
   double* const fy = store_.template data<field::FY>();
   [[maybe_unused]] double* torque = nullptr;
@@ -66,9 +72,11 @@ INTERPHASE_ALWAYS_INLINE inline void World<Model, Precision>::add_pair_forces(co
 /// where the shares are cut. The wall forces are read from the first `scratches` threads'
 /// scratches, which hold them in particle order one after the other.
 template <class Model, PrecisionPolicy Precision>
-INTERPHASE_ALWAYS_INLINE inline void World<Model, Precision>::sum_forces(IndexRange share, const ParticleMasses& masses, int scratches) {
+INTERPHASE_ALWAYS_INLINE inline void World<Model, Precision>::sum_forces(IndexRange share, const ParticleMasses& masses,
+                                                                         int scratches) {
   const auto [begin, end] = share;
-  WallForceCursor wall_forces(std::span<const WallScratch>(wall_scratch_).first(static_cast<std::size_t>(scratches)), 0, begin);
+  WallForceCursor wall_forces(std::span<const WallScratch>(wall_scratch_).first(static_cast<std::size_t>(scratches)), 0,
+                              begin);
   for (std::size_t a = begin; a < end; ++a) sum_forces_of(a, masses, wall_forces);
 }
 
@@ -77,7 +85,8 @@ INTERPHASE_ALWAYS_INLINE inline void World<Model, Precision>::sum_forces(IndexRa
 /// its own), the order in which pair_phase's scatter adds them (add_pair_forces), then the
 /// walls.
 template <class Model, PrecisionPolicy Precision>
-INTERPHASE_ALWAYS_INLINE inline void World<Model, Precision>::sum_forces_of(std::size_t a, const ParticleMasses& masses, WallForceCursor& wall_forces) {
+INTERPHASE_ALWAYS_INLINE inline void World<Model, Precision>::sum_forces_of(std::size_t a, const ParticleMasses& masses,
+                                                                            WallForceCursor& wall_forces) {
   const double m = masses.mass(a);
   double sx = gravity_[0] * m, sy = gravity_[1] * m, st = 0.0;
   for (const std::int32_t k : neighbours_.reverse(a)) {
@@ -99,7 +108,8 @@ INTERPHASE_ALWAYS_INLINE inline void World<Model, Precision>::sum_forces_of(std:
 
 /// One wall's pull `f` added to a particle's force (fx, fy) and torque.
 template <class Model, PrecisionPolicy Precision>
-INTERPHASE_ALWAYS_INLINE inline void World<Model, Precision>::add_wall_force(const ParticleWallForce& f, double& fx, double& fy, double& torque) noexcept {
+INTERPHASE_ALWAYS_INLINE inline void World<Model, Precision>::add_wall_force(const ParticleWallForce& f, double& fx,
+                                                                             double& fy, double& torque) noexcept {
   fx = keep<Precision>(fx - f.fx);
   fy = keep<Precision>(fy - f.fy);
   torque = keep<Precision>(torque + f.torque);
@@ -109,7 +119,8 @@ INTERPHASE_ALWAYS_INLINE inline void World<Model, Precision>::add_wall_force(con
 /// pair_phase's scatter added up in their forces and torques: the wall forces of the calling
 /// thread's scratch (its particles', in particle order).
 template <class Model, PrecisionPolicy Precision>
-inline void World<Model, Precision>::finish_scattered_forces(IndexRange mine, std::span<const ParticleWallForce> walls) {
+inline void World<Model, Precision>::finish_scattered_forces(IndexRange mine,
+                                                             std::span<const ParticleWallForce> walls) {
   double* fx = store_.template data<field::FX>();
   double* fy = store_.template data<field::FY>();
   [[maybe_unused]] double* torque = nullptr;

@@ -8,7 +8,8 @@ namespace interphase {
 /// kick_and_drift of particles [begin, end) with the instruction set and the mass model
 /// chosen at run time; the bits of the largest squared drift (see the loop below).
 template <class Model, PrecisionPolicy Precision>
-inline std::uint64_t World<Model, Precision>::kick_and_drift(IndexRange share, const ParticleMasses& masses, double h, double dt) {
+inline std::uint64_t World<Model, Precision>::kick_and_drift(IndexRange share, const ParticleMasses& masses, double h,
+                                                             double dt) {
   return with_kernel_isa([&]() INTERPHASE_ALWAYS_INLINE {
     return masses.visit([&](const auto& m) INTERPHASE_ALWAYS_INLINE { return kick_and_drift<false>(share, m, h, dt); });
   });
@@ -53,7 +54,8 @@ inline auto World<Model, Precision>::kick_arrays() noexcept -> KickArrays {
 /// Half kick of particle k: v += h F / m, omega += h T / I.
 template <class Model, PrecisionPolicy Precision>
 template <class Masses>
-INTERPHASE_ALWAYS_INLINE inline void World<Model, Precision>::kick(const KickArrays& a, const Masses& masses, std::size_t k, double h) noexcept {
+INTERPHASE_ALWAYS_INLINE inline void World<Model, Precision>::kick(const KickArrays& a, const Masses& masses,
+                                                                   std::size_t k, double h) noexcept {
   const double inv_m = 1.0 / masses.mass(k);
   a.vx[k] = keep<Precision>(a.vx[k] + h * a.fx[k] * inv_m);
   a.vy[k] = keep<Precision>(a.vy[k] + h * a.fy[k] * inv_m);
@@ -67,7 +69,9 @@ INTERPHASE_ALWAYS_INLINE inline void World<Model, Precision>::kick(const KickArr
 /// of the sums pair_phase's scatter adds the pairs to (run()'s region: begin_step_of).
 template <class Model, PrecisionPolicy Precision>
 template <bool RestartForces, class Masses>
-INTERPHASE_ALWAYS_INLINE inline std::uint64_t World<Model, Precision>::kick_and_drift(IndexRange share, const Masses& masses, double h, double dt) {
+INTERPHASE_ALWAYS_INLINE inline std::uint64_t World<Model, Precision>::kick_and_drift(IndexRange share,
+                                                                                      const Masses& masses, double h,
+                                                                                      double dt) {
   const KickArrays a = kick_arrays();
   double* x = store_.template data<field::X>();
   double* y = store_.template data<field::Y>();
@@ -142,7 +146,8 @@ inline double World<Model, Precision>::move_walls() noexcept {
 /// Whether the lists may miss a contact: a particle and a wall may have closed half the
 /// skin each since the last rebuild, and the radii grown by `growth`.
 template <class Model, PrecisionPolicy Precision>
-inline bool World<Model, Precision>::needs_rebuild(double particle_drift, double wall_drift, double growth) const noexcept {
+inline bool World<Model, Precision>::needs_rebuild(double particle_drift, double wall_drift,
+                                                   double growth) const noexcept {
   return particle_drift + wall_drift + growth > 0.5 * skin_;
 }
 

@@ -112,7 +112,8 @@ inline void World<Model, Precision>::build_wall_candidates(const CellList& cells
   std::vector<SegmentRef> by_cell(binned.size());
   {
     std::vector<std::int32_t> cursor(seg_count.begin(), seg_count.end() - 1);
-    for (const auto& b : binned) by_cell[static_cast<std::size_t>(cursor[static_cast<std::size_t>(b.first)]++)] = b.second;
+    for (const auto& b : binned)
+      by_cell[static_cast<std::size_t>(cursor[static_cast<std::size_t>(b.first)]++)] = b.second;
   }
   const double* x = store_.template data<field::X>();
   const double* y = store_.template data<field::Y>();
@@ -124,10 +125,12 @@ inline void World<Model, Precision>::build_wall_candidates(const CellList& cells
       const SegmentRef& ref = by_cell[static_cast<std::size_t>(q)];
       const Wall& wall = walls_[static_cast<std::size_t>(ref.wall)];
       const auto s = static_cast<std::size_t>(ref.segment);
-      const double t = std::clamp(segment_parameter(wall.x[s], wall.y[s], wall.x[s + 1], wall.y[s + 1], x[k], y[k]), 0.0, 1.0);
+      const double t =
+          std::clamp(segment_parameter(wall.x[s], wall.y[s], wall.x[s + 1], wall.y[s + 1], x[k], y[k]), 0.0, 1.0);
       const double px = wall.x[s] + t * (wall.x[s + 1] - wall.x[s]), py = wall.y[s] + t * (wall.y[s + 1] - wall.y[s]);
       const double reach = r[k] + skin_;
-      if ((px - x[k]) * (px - x[k]) + (py - y[k]) * (py - y[k]) < reach * reach) wall_candidates_.push_back({ref.wall, ref.segment});
+      if ((px - x[k]) * (px - x[k]) + (py - y[k]) * (py - y[k]) < reach * reach)
+        wall_candidates_.push_back({ref.wall, ref.segment});
     }
     if (wall_candidates_.size() == before) continue;
     wall_candidate_particles_.push_back(static_cast<std::int32_t>(k));

@@ -33,7 +33,8 @@ inline std::size_t World<Model, Precision>::owner_segment(const Wall& w, std::in
 }
 
 template <class Model, PrecisionPolicy Precision>
-inline bool World<Model, Precision>::wall_feature_contact(const Wall& w, std::int32_t feature, double x, double y, double r, SegmentContact& g) noexcept {
+inline bool World<Model, Precision>::wall_feature_contact(const Wall& w, std::int32_t feature, double x, double y,
+                                                          double r, SegmentContact& g) noexcept {
   const auto f = static_cast<std::size_t>(feature);
   if (f % 2 == 1) {
     const std::size_t s = f / 2;
@@ -126,7 +127,8 @@ inline void World<Model, Precision>::add_to_walls(const WallStep& local) {
 /// The wall contacts of the q-th particle near a wall, with their springs (from `previous`)
 /// and forces, appended to `local` (`found` a scratch of the calling thread's).
 template <class Model, PrecisionPolicy Precision>
-inline void World<Model, Precision>::wall_contacts_of(std::size_t q, WallStep& local, std::vector<FoundContact>& found, SpringSource previous) {
+inline void World<Model, Precision>::wall_contacts_of(std::size_t q, WallStep& local, std::vector<FoundContact>& found,
+                                                      SpringSource previous) {
   const auto k = static_cast<std::size_t>(wall_candidate_particles_[q]);
   const double* x = store_.template data<field::X>();
   const double* y = store_.template data<field::Y>();
@@ -147,7 +149,8 @@ inline void World<Model, Precision>::wall_contacts_of(std::size_t q, WallStep& l
   }
   if (found.empty()) return;
   // Springs: the same feature first, then a neighbouring feature of the same wall.
-  const auto range = std::equal_range(previous.contacts.begin(), previous.contacts.end(), tag[k], detail::TagOrder{index_of_tag_.data()});
+  const auto range = std::equal_range(previous.contacts.begin(), previous.contacts.end(), tag[k],
+                                      detail::TagOrder{index_of_tag_.data()});
   const auto first = static_cast<std::size_t>(range.first - previous.contacts.begin());
   const auto last = static_cast<std::size_t>(range.second - previous.contacts.begin());
   const std::size_t base = local.contacts.size();

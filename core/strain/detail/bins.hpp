@@ -43,7 +43,8 @@ class Bins {
     for (std::size_t b = 1; b < offsets_.size(); ++b) offsets_[b] += offsets_[b - 1];
     std::vector<std::int32_t> cursor(offsets_.begin(), offsets_.end() - 1);
     order_.resize(n);
-    for (std::size_t k = 0; k < n; ++k) order_[static_cast<std::size_t>(cursor[static_cast<std::size_t>(bin[k])]++)] = static_cast<std::int32_t>(k);
+    for (std::size_t k = 0; k < n; ++k)
+      order_[static_cast<std::size_t>(cursor[static_cast<std::size_t>(bin[k])]++)] = static_cast<std::int32_t>(k);
     xs_.resize(n);
     ys_.resize(n);
     for (std::size_t s = 0; s < n; ++s) {
@@ -64,11 +65,17 @@ class Bins {
 
   /// Slots [first, last) of bin (c, r), which must lie inside the bins; slot s holds the point
   /// original_index(s) at (x(s), y(s)).
-  [[nodiscard]] std::int32_t first(std::int32_t c, std::int32_t r) const noexcept { return offsets_[static_cast<std::size_t>(r * nx_ + c)]; }
-  [[nodiscard]] std::int32_t last(std::int32_t c, std::int32_t r) const noexcept { return offsets_[static_cast<std::size_t>(r * nx_ + c) + 1]; }
+  [[nodiscard]] std::int32_t first(std::int32_t c, std::int32_t r) const noexcept {
+    return offsets_[static_cast<std::size_t>(r * nx_ + c)];
+  }
+  [[nodiscard]] std::int32_t last(std::int32_t c, std::int32_t r) const noexcept {
+    return offsets_[static_cast<std::size_t>(r * nx_ + c) + 1];
+  }
   [[nodiscard]] double x(std::int32_t s) const noexcept { return xs_[static_cast<std::size_t>(s)]; }
   [[nodiscard]] double y(std::int32_t s) const noexcept { return ys_[static_cast<std::size_t>(s)]; }
-  [[nodiscard]] std::int32_t original_index(std::int32_t s) const noexcept { return order_[static_cast<std::size_t>(s)]; }
+  [[nodiscard]] std::int32_t original_index(std::int32_t s) const noexcept {
+    return order_[static_cast<std::size_t>(s)];
+  }
   [[nodiscard]] std::span<const std::int32_t> order() const noexcept { return order_; }
 
   /// Calls f(slot) for every point in the bins overlapping the disc of `radius` about (x, y).
