@@ -75,6 +75,11 @@ install(FILES
         DESTINATION "${_ip_cmake_dest}"
         COMPONENT interphase_headers)
 
+# The licence travels with every copy of the headers.
+install(FILES "${_ip_root}/LICENSE"
+        DESTINATION "${CMAKE_INSTALL_DOCDIR}"
+        COMPONENT interphase_headers)
+
 unset(_ip_root)
 unset(_ip_include_dest)
 unset(_ip_cmake_dest)
