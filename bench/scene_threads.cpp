@@ -48,7 +48,6 @@
 #include "interphase/core/error.hpp"
 #include "interphase/core/scene/build_world.hpp"
 #include "scene_loader.hpp"
-#include "time_step_choice.hpp"
 
 namespace {
 
@@ -125,7 +124,7 @@ double line_transfer_ns(int a, int b) {
 template <class Model>
 std::vector<CountResult> measure(const scene::SceneSpec& spec, const Options& o) {
   auto world = scene::build_world<Model>(spec);
-  cli::choose_time_step(world, spec);
+  scene::plan_time_step(world, spec);
   world.initialise();
   const std::int64_t steps = o.steps > 0 ? o.steps : (spec.time.steps ? *spec.time.steps : 20000);
   const std::vector<int> cpus = allowed_cpus();

@@ -1,12 +1,13 @@
 // Critical time steps of a contact's normal, tangential-rotational and rolling modes (with
-// their dashpots), the Hertz overlap at a given force, and the Rayleigh estimate reported
-// beside them.
+// their dashpots), the Hertz overlap at a given force, the Rayleigh estimate reported beside
+// them, and the one plan every kind of run takes its time step from.
 #pragma once
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 
 namespace interphase {
 
@@ -91,6 +92,36 @@ inline double hertz_impact_overlap(double speed, double m_eff, double e_star, do
 /// stiffness-based step (it is far more conservative for lightly loaded Hertz contacts).
 inline double rayleigh_time_step(double radius, double density, double shear_modulus, double poisson) noexcept {
   return std::numbers::pi * radius * std::sqrt(density / shear_modulus) / (0.1631 * poisson + 0.8766);
+}
+
+/// How a run's time step was chosen, for its summary.
+struct TimeStepPlan {
+  double dt = 0.0;             ///< s
+  double working_force = 0.0;  ///< N: the contact force the critical step is planned at
+  ModeSteps at_working_force;  ///< the critical steps of a contact carrying it, s
+  double rayleigh = 0.0;       ///< the Rayleigh step of the smallest particle, s
+  bool automatic = true;       ///< false when the scene gave dt itself
+};
+
+/// The time step of `w`, set on it: `given` if the scene states one, else `safety` times the
+/// critical step of the stiffest contact carrying `working_force` (all modes, dashpots
+/// included: World::mode_steps_at_force). Where nothing can touch (no particles, or no
+/// stiffness) any step is stable: the Rayleigh step, or 1 us without particles, is taken.
+template <class World>
+TimeStepPlan plan_time_step(World& w, double safety, double working_force, std::optional<double> given = {}) {
+  TimeStepPlan plan;
+  plan.working_force = working_force;
+  plan.at_working_force = w.mode_steps_at_force(working_force);
+  plan.rayleigh = w.rayleigh_step();
+  plan.automatic = !given.has_value();
+  if (given) {
+    plan.dt = *given;
+  } else {
+    const double critical = plan.at_working_force.critical();
+    plan.dt = safety * (std::isfinite(critical) ? critical : (std::isfinite(plan.rayleigh) ? plan.rayleigh : 1e-6));
+  }
+  w.set_time_step(plan.dt);
+  return plan;
 }
 
 }  // namespace interphase

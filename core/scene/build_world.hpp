@@ -1,5 +1,5 @@
 // Builds a World from a validated generic scene description: materials and pair constants,
-// the contact-model bundle the scene needs, particles, walls and settings.
+// the contact-model bundle the scene needs, particles, walls and settings; and its time step.
 #pragma once
 
 #include <algorithm>
@@ -78,6 +78,14 @@ World<Model> build_world(const SceneSpec& spec) {
   if (spec.neighbours.skin) w.set_skin(*spec.neighbours.skin);
   w.set_reorder_every(spec.neighbours.reorder_every);
   return w;
+}
+
+/// The scene's time step, set on `w`: time.dt if given, else time.safety of the critical step at
+/// time.working_force (or, absent, the world's own estimate of the largest contact force).
+template <class World>
+TimeStepPlan plan_time_step(World& w, const SceneSpec& spec) {
+  const double force = spec.time.working_force ? *spec.time.working_force : w.estimated_working_force();
+  return interphase::plan_time_step(w, spec.time.safety, force, spec.time.dt);
 }
 
 }  // namespace interphase::scene

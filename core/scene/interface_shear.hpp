@@ -493,7 +493,7 @@ class InterfaceShearTest {
     working_force_ = 4.0 * mean_force;
     // For the grains at full size (they start smaller and grow).
     world_.scale_radii(1.0 / spec_.initial_radius_fraction);
-    world_.set_time_step(spec_.safety * world_.mode_steps_at_force(working_force_).critical());
+    plan_time_step(world_, spec_.safety, working_force_);
     world_.scale_radii(spec_.initial_radius_fraction);
     world_.set_skin(spec_.skin_d50 * spec_.d50());
   }

@@ -85,6 +85,18 @@ struct OutputSpec {
   std::int64_t snapshot_every = 0;  ///< steps between snapshots; 0 = initial and final only
 };
 
+/// What to do with a listed packing whose grains overlap deeper than allowed at the start.
+enum class InitialOverlaps {
+  refuse,  ///< bad input: released at once, the contact would throw its grains apart
+  warn,    ///< a packing meant to relax: say so and run
+};
+
+/// [initial_state]: how the listed packing is judged before the run begins.
+struct InitialStateSpec {
+  double max_overlap_fraction = 0.1;  ///< the deepest overlap allowed, of the smaller radius of its contact
+  InitialOverlaps overlaps = InitialOverlaps::refuse;
+};
+
 struct SceneSpec {
   std::filesystem::path source;  ///< the scene file it was read from
   ModelSpec model;
@@ -95,6 +107,7 @@ struct SceneSpec {
   TimeSpec time;
   NeighbourSpec neighbours;
   OutputSpec output;
+  InitialStateSpec initial_state;
   /// Set for an interface shear test: it builds its own materials, particles and walls, and
   /// the generic tables above stay empty.
   std::optional<InterfaceShearSpec> interface_shear;

@@ -728,6 +728,39 @@ TEST_CASE("A rejected scene leaves the files of an earlier run in DIR untouched"
   CHECK(slurp(out / "summary.json") + slurp(out / "trajectory.csv") == before);
 }
 
+TEST_CASE("A listed packing that overlaps too deeply is refused, or run with a warning when it is meant to relax",
+          "[cli][run]") {
+  const TempDir dir;
+  const fs::path out = dir.path() / "out";
+  SECTION("two grains") {
+    // Particles 1 (r = 0.5 mm) and 2 (r = 0.6 mm) 0.35 mm apart: an overlap of 1.5 radii of the smaller.
+    const std::string deep = edit(base, "x = 0.002", "x = 0.00035");
+    const auto refused = run_main({"run", dir.write("scene.toml", deep).string(), "--out", out.string()});
+    CHECK(refused.status == 2);
+    CHECK_THAT(refused.err, Contains("scene.toml: particles 1 and 2 overlap by 1.") &&
+                                Contains("of the smaller radius at the start (limit "
+                                         "initial_state.max_overlap_fraction = 0.1)") &&
+                                Contains("initial_state.overlaps = \"warn\""));
+    CHECK_FALSE(fs::exists(out));  // refused before anything is written
+    const fs::path relax = dir.write("relax.toml", deep + "\n[initial_state]\noverlaps = \"warn\"\n");
+    const auto warned = run_main({"run", relax.string(), "--out", out.string(), "--no-progress"});
+    CHECK(warned.status != 2);
+    CHECK_THAT(warned.err, Contains("warning: particles 1 and 2 overlap by 1.") &&
+                               Contains("the packing relaxes as the run begins"));
+    const fs::path loose = dir.write("loose.toml", deep + "\n[initial_state]\nmax_overlap_fraction = 2.0\n");
+    const auto allowed = run_main({"run", loose.string(), "--out", out.string(), "--no-progress"});
+    CHECK_THAT(allowed.err, !Contains("overlap by"));
+  }
+  SECTION("a grain and a wall") {
+    // Particle 1 (r = 0.5 mm) 0.2 mm above the floor: 0.6 of its radius into it.
+    const std::string deep = edit(base, "y = 0.001", "y = 0.0002");
+    const auto refused = run_main({"run", dir.write("scene.toml", deep).string(), "--out", out.string()});
+    CHECK(refused.status == 2);
+    CHECK_THAT(refused.err, Contains("scene.toml: particle 1 overlaps wall 0 (wall-0) by 0.6"));
+    CHECK_FALSE(fs::exists(out));
+  }
+}
+
 TEST_CASE("A legal but degenerate scene (no particles, no walls) runs and reports sensibly", "[cli][run]") {
   const TempDir dir;
   const std::string empty = R"([[materials]]
@@ -2055,6 +2088,10 @@ reorder_every = 5
 every = 3
 trajectory = false
 snapshot_every = 7
+
+[initial_state]
+max_overlap_fraction = 0.25
+overlaps = "warn"
 )";
 
 const std::string interface_keys_scene = R"([interface_shear]

@@ -23,6 +23,7 @@
 #include "interphase/core/io/atomic_file.hpp"
 #include "interphase/core/io/snapshot.hpp"
 #include "interphase/core/scene/interface_shear.hpp"
+#include "interphase/core/scene/run_monitor.hpp"
 #include "interphase/core/version.hpp"
 #include "progress.hpp"
 #include "run_layout.hpp"
@@ -48,7 +49,7 @@ constexpr const char* columns_header = "snapshot_mm,column,id,x0_mm,y0_mm,x_mm,y
 constexpr const char* checkpoint_name = "checkpoint.bin";
 /// Raise whenever what a checkpoint holds changes: an older checkpoint is then refused by name
 /// instead of being misread.
-constexpr const char* checkpoint_format = "interface shear checkpoint, layout 8";
+constexpr const char* checkpoint_format = "interface shear checkpoint, layout 9";
 constexpr int exit_interrupted = 130;
 
 void append_row(std::string& out, const ShearState& s) {
@@ -88,9 +89,6 @@ void write_checkpoint_header(StateWriter& w, const RunOptions& options) {
 struct ShearRecord {
   std::string series = series_header, columns = columns_header;
   double peak = 0.0, peak_at = 0.0, max_dilation = 0.0, max_inertial = 0.0;
-  double smallest_critical = std::numeric_limits<double>::infinity();  ///< of the contacts, s
-  double max_overlap_ratio = 0.0;  ///< the deepest overlap over its smaller radius at a row of the shear
-  bool stiffness_warned = false;
   std::vector<std::array<double, 2>> ratios;  // (displacement, stress ratio)
   io::Snapshot initial;
   std::int64_t steps_before_shear = 0;
@@ -112,10 +110,7 @@ struct ShearRecord {
   void serialize(Archive& a) {
     a(series);
     a(columns);
-    for (double* v : {&peak, &peak_at, &max_dilation, &max_inertial, &smallest_critical, &max_overlap_ratio, &seconds,
-                      &shear_seconds})
-      a(*v);
-    a(stiffness_warned);
+    for (double* v : {&peak, &peak_at, &max_dilation, &max_inertial, &seconds, &shear_seconds}) a(*v);
     a(ratios);
     a(initial.time);
     a(initial.step);
@@ -173,11 +168,14 @@ class ShearRun {
     } catch (const std::runtime_error& e) {
       throw InputError(source.string() + ": interface_shear: " + e.what());
     }
+    // The servo feeds energy in: no energy audit; the overlap limit of the soft disks.
+    monitor_.emplace(test_->world(), scene::MonitorSettings{spec.max_overlap_fraction, spec.safety});
   }
 
   /// Continues from the rest of a checkpoint whose header the caller has read.
   void restore(StateReader& r) {
     record_.serialize(r);
+    monitor_->serialize(r);
     test_->serialize(r);
     if (!r.done()) throw StateError("checkpoint: trailing bytes");
     resumed_ = true;
@@ -192,7 +190,7 @@ class ShearRun {
       status_.update({"preparing", 0.0, 1e3 * spec_.shear_displacement});
       try {
         test.prepare([&](const char* stage, double fraction) {
-          check_health();
+          monitor_->check_health(world);
           progress.report(fraction, [&] { return std::string(stage) + ", step " + std::to_string(world.steps()); });
         });
       } catch (const InstabilityError& e) {
@@ -210,6 +208,7 @@ class ShearRun {
         std::cerr << "interphase: warning: consolidation did not settle within " << spec_.max_preparation_steps
                   << " steps (unbalanced force ratio " << prep.unbalanced_force_ratio << ", limit "
                   << spec_.unbalanced_force_limit << "); shearing anyway\n";
+      monitor_->reset_record();  // summary.json reports the shear's deepest overlap and stiffest contacts
       record_.initial = io::snapshot_of(world);
       record_.steps_before_shear = world.steps();
       io::write_snapshot_csv(out_ / "snapshots" / "start.csv", record_.initial);
@@ -286,32 +285,13 @@ class ShearRun {
   using clock = std::chrono::steady_clock;
   static double seconds(clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
-  /// The stiffness monitor, at every row: the health check (a NaN or a runaway overlap stops
-  /// the run with exit status 3; the last checkpoint stays), and a warning when the current
-  /// contacts' critical step has shrunk so far that dt exceeds `safety` of it by half again.
+  /// At every row: the health check (a NaN or a runaway overlap stops the run with exit status
+  /// 3; the last checkpoint stays) and the stiffness monitor.
   void monitor_stiffness() {
     const auto& world = test_->world();
-    record_.max_overlap_ratio = std::max(record_.max_overlap_ratio, check_health());
-    const double now = world.current_mode_steps().critical();
-    record_.smallest_critical = std::min(record_.smallest_critical, now);
-    if (!record_.stiffness_warned && std::isfinite(now) && world.time_step() > 1.5 * spec_.safety * now) {
-      record_.stiffness_warned = true;
-      std::cerr << "\ninterphase: warning: step " << world.steps()
-                << ": the contacts are stiffer than planned; dt = " << world.time_step() << " s is "
-                << world.time_step() / now << " of the current critical step " << now << " s (planned: " << spec_.safety
-                << "); lower interface_shear.safety\n";
-    }
-  }
-
-  /// The health check; a state that passes is kept as the last good one. Returns the largest
-  /// overlap over its smaller radius.
-  double check_health() {
-    const auto& world = test_->world();
-    const double worst = world.check_health(spec_.max_overlap_fraction);
-    if (!last_good_) last_good_.emplace();
-    io::snapshot_into(world, *last_good_);
-    last_good_step_ = world.steps();
-    return worst;
+    monitor_->check_health(world);
+    if (const auto warning = monitor_->check_stiffness(world))
+      std::cerr << "\ninterphase: warning: " << *warning << "; lower interface_shear.safety\n";
   }
 
   /// `e` with what to look at: the last good state (written now) and the step's margin.
@@ -320,9 +300,10 @@ class ShearRun {
     std::ostringstream m;
     m << e.what() << ". The time step is " << test_->world().time_step()
       << " s (interface_shear.safety = " << spec_.safety << " of the critical step planned at the working force).";
-    if (last_good_) {
-      io::write_snapshot_csv(kept, *last_good_);
-      m << " The last state that passed the check (step " << last_good_step_ << ") is in " << kept.string() << ".";
+    if (const io::Snapshot* good = monitor_->last_good()) {
+      io::write_snapshot_csv(kept, *good);
+      m << " The last state that passed the check (step " << monitor_->last_good_step() << ") is in " << kept.string()
+        << ".";
     }
     return InstabilityError(m.str());
   }
@@ -356,6 +337,7 @@ class ShearRun {
     StateWriter w;
     write_checkpoint_header(w, options_);
     record.serialize(w);
+    monitor_->serialize(w);
     test_->serialize(w);
     io::write_file_atomically(out_ / checkpoint_name, w.bytes());
   }
@@ -393,9 +375,10 @@ class ShearRun {
     j["preparation_steps"] = record_.steps_before_shear;
     j["dt_s"] = world.time_step();
     j["rayleigh_dt_s"] = world.rayleigh_step();
-    j["max_overlap_ratio"] = record_.max_overlap_ratio;
-    j["smallest_critical_step_s"] =
-        std::isfinite(record_.smallest_critical) ? nlohmann::json(record_.smallest_critical) : nlohmann::json(nullptr);
+    j["max_overlap_ratio"] = monitor_->max_overlap_ratio();
+    j["smallest_critical_step_s"] = std::isfinite(monitor_->smallest_critical())
+                                        ? nlohmann::json(monitor_->smallest_critical())
+                                        : nlohmann::json(nullptr);
     j["wall_seconds"] = record_.seconds;
     j["particle_steps_per_second"] =
         record_.seconds > 0.0 ? static_cast<double>(world.size()) * steps / record_.seconds : 0.0;
@@ -456,8 +439,7 @@ class ShearRun {
   std::optional<InterfaceShearTest<Model, Precision>> test_;
   ShearRecord record_;
   bool resumed_ = false;
-  std::optional<io::Snapshot> last_good_;  ///< the state at the last health check it passed
-  std::int64_t last_good_step_ = 0;
+  std::optional<scene::RunMonitor<World<Model, Precision>>> monitor_;
   clock::time_point session_start_ = clock::now();
   RunStatusFile status_{options_.status_file};
 };

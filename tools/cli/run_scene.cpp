@@ -14,14 +14,13 @@
 #include <sstream>
 #include <string>
 
-#include "interphase/core/engine/energy_audit.hpp"
 #include "interphase/core/error.hpp"
 #include "interphase/core/io/atomic_file.hpp"
 #include "interphase/core/io/snapshot.hpp"
 #include "interphase/core/scene/build_world.hpp"
+#include "interphase/core/scene/run_monitor.hpp"
 #include "interphase/core/version.hpp"
 #include "progress.hpp"
-#include "time_step_choice.hpp"
 
 namespace interphase::cli {
 
@@ -89,7 +88,7 @@ void append_series(std::string& out, const World& w) {
 template <class Model>
 int run_with(const scene::SceneSpec& spec, const RunOptions& options) {
   auto world = scene::build_world<Model>(spec);
-  const TimeStepChoice ts = choose_time_step(world, spec);
+  const TimeStepPlan ts = scene::plan_time_step(world, spec);
   const std::int64_t total_steps =
       spec.time.steps
           ? *spec.time.steps
@@ -99,10 +98,16 @@ int run_with(const scene::SceneSpec& spec, const RunOptions& options) {
     std::cerr << "interphase: warning: time.dt = " << ts.dt << " s is above the critical step " << critical
               << " s expected at the working force " << ts.working_force << " N; the run may become unstable\n";
 
+  world.initialise();
+  using Monitor = scene::RunMonitor<decltype(world)>;
+  const auto initial = spec.initial_state;
+  if (const auto warning =
+          Monitor::check_initial_state(world, initial.max_overlap_fraction, initial.overlaps, spec.source.string()))
+    std::cerr << "interphase: warning: " << *warning << "\n";
+
   // Everything the scene needs has been accepted: only now touch the output directory.
   const fs::path out = options.out_dir;
   fs::create_directories(out / "snapshots");
-  world.initialise();
   io::write_snapshot_csv(out / "snapshots" / "initial.csv", io::snapshot_of(world));
 
   io::AtomicFile trajectory(out / "trajectory.csv");
@@ -123,33 +128,18 @@ int run_with(const scene::SceneSpec& spec, const RunOptions& options) {
   write_rows();
 
   // The health check (a NaN, an overlap beyond half the smaller radius, or more kinetic energy
-  // than the run was given: energy_audit.hpp) every 100 steps:
-  // above the critical step an oscillation grows by 1.1 to 2.5 times a step, so a run that
-  // goes wrong stops within a few hundred steps, with the last state that passed kept. The
-  // stiffness monitor (the current contacts' critical step) every 500.
+  // than the run was given: energy_audit.hpp) every 100 steps: above the critical step an
+  // oscillation grows by 1.1 to 2.5 times a step, so a run that goes wrong stops within a few
+  // hundred steps, with the last state that passed kept. The stiffness monitor every 500.
   constexpr std::int64_t health_every = 100, monitor_every = 500;
-  io::Snapshot last_good = io::snapshot_of(world);
-  std::int64_t last_good_step = 0;
-  const EnergyAudit audit(world);
-  auto check_health = [&] {
-    world.check_health();
-    audit.check(world);
-    io::snapshot_into(world, last_good);
-    last_good_step = world.steps();
+  Monitor monitor(world, scene::MonitorSettings{0.5, spec.time.safety, 1.5, true});
+  monitor.keep_as_last_good(world);
+  const auto check_health = [&] { monitor.check_health(world); };
+  const auto check_stiffness = [&] {
+    if (const auto warning = monitor.check_stiffness(world))
+      std::cerr << "\ninterphase: warning: " << *warning << "; set time.working_force higher or time.safety lower\n";
   };
-  double smallest_critical = world.current_mode_steps().critical();
-  bool warned = false;
-  auto monitor = [&] {
-    const double now = world.current_mode_steps().critical();
-    smallest_critical = std::min(smallest_critical, now);
-    if (!warned && std::isfinite(now) && ts.dt > spec.time.safety * now * 1.5) {
-      warned = true;
-      std::cerr << "\ninterphase: warning: step " << world.steps()
-                << ": the contacts are stiffer than expected; dt = " << ts.dt << " s is " << ts.dt / now
-                << " of the current critical step " << now << " s (asked: " << spec.time.safety
-                << "); set time.working_force higher or time.safety lower\n";
-    }
-  };
+  monitor.observe_stiffness(world);
 
   Progress progress(options.progress, total_steps);
   const auto start = std::chrono::steady_clock::now();
@@ -167,7 +157,7 @@ int run_with(const scene::SceneSpec& spec, const RunOptions& options) {
       world.run(next - s);
       s = next;
       if (s % health_every == 0) check_health();
-      if (s % monitor_every == 0) monitor();
+      if (s % monitor_every == 0) check_stiffness();
       if (s % spec.output.every == 0) write_rows();
       if (spec.output.snapshot_every > 0 && s % spec.output.snapshot_every == 0)
         io::write_snapshot_csv(out / "snapshots" / ("step-" + std::to_string(s) + ".csv"), io::snapshot_of(world));
@@ -178,18 +168,18 @@ int run_with(const scene::SceneSpec& spec, const RunOptions& options) {
       });
     }
     check_health();
-    monitor();
+    check_stiffness();
   } catch (const InstabilityError& e) {
     // Keep what was written up to here: it describes the run until it went wrong.
     progress.finish();
     trajectory.commit();
     series.commit();
     const fs::path kept = out / "snapshots" / "last-good.csv";
-    io::write_snapshot_csv(kept, last_good);
+    io::write_snapshot_csv(kept, *monitor.last_good());
     std::ostringstream m;
     m << e.what() << ". The time step is " << ts.dt << " s (" << (ts.automatic ? "chosen automatically" : "time.dt")
       << "); the critical step expected at the working force " << ts.working_force << " N is " << critical
-      << " s. The last state that passed the check (step " << last_good_step << ") is in " << kept.string()
+      << " s. The last state that passed the check (step " << monitor.last_good_step() << ") is in " << kept.string()
       << "; series.csv and trajectory.csv run up to the failure";
     throw InstabilityError(m.str());
   }
@@ -222,8 +212,9 @@ int run_with(const scene::SceneSpec& spec, const RunOptions& options) {
       {"rolling", std::isfinite(ts.at_working_force.rolling) ? nlohmann::json(ts.at_working_force.rolling)
                                                              : nlohmann::json(nullptr)}};
   j["dt_rayleigh_s"] = std::isfinite(ts.rayleigh) ? nlohmann::json(ts.rayleigh) : nlohmann::json(nullptr);
-  j["dt_critical_smallest_observed_s"] =
-      std::isfinite(smallest_critical) ? nlohmann::json(smallest_critical) : nlohmann::json(nullptr);
+  j["dt_critical_smallest_observed_s"] = std::isfinite(monitor.smallest_critical())
+                                             ? nlohmann::json(monitor.smallest_critical())
+                                             : nlohmann::json(nullptr);
   j["wall_seconds"] = wall_seconds;
   j["particle_steps_per_second"] =
       wall_seconds > 0.0 ? static_cast<double>(world.size()) * static_cast<double>(world.steps()) / wall_seconds : 0.0;

@@ -41,8 +41,9 @@ using namespace schema;
 // The schema
 // ---------------------------------------------------------------------------------------------
 
-constexpr std::array<std::string_view, 10> top_keys{"model", "materials", "friction",   "particles", "particles_file",
-                                                    "walls", "time",      "neighbours", "output",    "interface_shear"};
+constexpr std::array<std::string_view, 11> top_keys{"model",          "materials",     "friction",       "particles",
+                                                    "particles_file", "walls",         "time",           "neighbours",
+                                                    "output",         "initial_state", "interface_shear"};
 constexpr std::array<std::string_view, 7> model_keys{
     "rolling", "damping_normal", "damping_tangential", "restitution", "gravity", "thickness", "mass"};
 constexpr std::array<std::string_view, 4> material_keys{"name", "density", "shear_modulus", "poisson"};
@@ -53,11 +54,14 @@ constexpr std::array<std::string_view, 4> wall_keys{"name", "points", "material"
 constexpr std::array<std::string_view, 5> time_keys{"dt", "safety", "duration", "steps", "working_force"};
 constexpr std::array<std::string_view, 2> neighbour_keys{"skin", "reorder_every"};
 constexpr std::array<std::string_view, 3> output_keys{"every", "trajectory", "snapshot_every"};
+constexpr std::array<std::string_view, 2> initial_state_keys{"max_overlap_fraction", "overlaps"};
 
 constexpr std::array<Choice<scene::RollingModel>, 2> rolling_models{
     {{"none", scene::RollingModel::none}, {"epsd", scene::RollingModel::epsd}}};
 constexpr std::array<Choice<scene::MassModel>, 2> mass_models{
     {{"sphere", scene::MassModel::sphere}, {"disk", scene::MassModel::disk}}};
+constexpr std::array<Choice<scene::InitialOverlaps>, 2> initial_overlaps{
+    {{"refuse", scene::InitialOverlaps::refuse}, {"warn", scene::InitialOverlaps::warn}}};
 
 /// The first repeated id in input order: (index of its first use, index of the repeat).
 std::optional<std::pair<std::size_t, std::size_t>> first_duplicate(const std::vector<std::int64_t>& ids) {
@@ -622,6 +626,12 @@ SceneSpec build(const Ctx& c, const toml::table& root) {
   spec.output.snapshot_every =
       out.opt("snapshot_every", out.integer(at_least_zero)).value_or(spec.output.snapshot_every);
 
+  const Table init = top.table("initial_state", initial_state_keys);
+  spec.initial_state.max_overlap_fraction =
+      init.opt("max_overlap_fraction", init.num(positive)).value_or(spec.initial_state.max_overlap_fraction);
+  spec.initial_state.overlaps =
+      init.opt("overlaps", init.choice(initial_overlaps)).value_or(spec.initial_state.overlaps);
+
   check_friction_coverage(c, spec, wall_nodes);
   return spec;
 }
@@ -745,6 +755,7 @@ std::map<std::string, std::vector<std::string_view>> scene_known_keys() {
           {"time", list(time_keys)},
           {"neighbours", list(neighbour_keys)},
           {"output", list(output_keys)},
+          {"initial_state", list(initial_state_keys)},
           {"interface_shear", list(interface_keys)},
           {"interface_shear.surface", list(surface_keys)},
           {"interface_shear.sample", list(sample_keys)},
@@ -756,6 +767,7 @@ std::map<std::string, std::vector<std::string_view>> scene_known_keys() {
 std::map<std::string, std::vector<std::string_view>> scene_choices() {
   return {{"model.rolling", names(rolling_models)},
           {"model.mass", names(mass_models)},
+          {"initial_state.overlaps", names(initial_overlaps)},
           {"interface_shear.precision", names(precisions)},
           {"interface_shear.surface.kind", names(surface_kinds)},
           {"interface_shear.material.mass", names(body_masses)},
@@ -764,6 +776,7 @@ std::map<std::string, std::vector<std::string_view>> scene_choices() {
 
 std::string_view choice_name(scene::RollingModel v) { return name_of(rolling_models, v); }
 std::string_view choice_name(scene::MassModel v) { return name_of(mass_models, v); }
+std::string_view choice_name(scene::InitialOverlaps v) { return name_of(initial_overlaps, v); }
 std::string_view choice_name(interphase::MassModel v) { return name_of(body_masses, v); }
 std::string_view choice_name(scene::SurfaceKind v) { return name_of(surface_kinds, v); }
 std::string_view choice_name(scene::InterfaceShearSpec::Precision v) { return name_of(precisions, v); }

@@ -37,6 +37,7 @@ std::map<std::string, std::vector<std::string_view>> scene_choices();
 /// The name a choice key gives a value, as written in the scene file.
 std::string_view choice_name(scene::RollingModel v);
 std::string_view choice_name(scene::MassModel v);
+std::string_view choice_name(scene::InitialOverlaps v);
 std::string_view choice_name(interphase::MassModel v);
 std::string_view choice_name(scene::SurfaceKind v);
 std::string_view choice_name(scene::InterfaceShearSpec::Precision v);

@@ -173,6 +173,15 @@ std::vector<TableDoc> generic_tables(const scene::SceneSpec& g) {
             "Whether to write trajectory.csv."),
         key("snapshot_every", integer_t, integer(g.output.snapshot_every), "steps", ">= 0",
             "Steps between snapshots; 0 = the initial and final ones only.")}},
+      {"initial_state",
+       false,
+       "How the listed packing is judged before the run begins (nothing is written if it is refused).",
+       {key("max_overlap_fraction", number_t, number(g.initial_state.max_overlap_fraction), "-", positive,
+            "The deepest overlap a contact of the listed packing may have, as a fraction of the smaller radius "
+            "(the particle's own against a wall)."),
+        key("overlaps", string_t, string(choice_name(g.initial_state.overlaps)), "-", one_of("initial_state.overlaps"),
+            "A deeper overlap: `\"refuse\"` stops with exit status 2 naming both bodies (released at once, the "
+            "contact would throw them apart); `\"warn\"` says so and runs, for a packing meant to relax.")}},
   };
 }
 
