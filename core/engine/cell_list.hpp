@@ -61,10 +61,8 @@ class CellList {
   /// The cell in column `cx` and row `cy`. Cells are numbered across the grid's shorter side
   /// first (column by column in a grid wider than tall), so that particles sorted by cell lie
   /// in stripes across it: a particle's neighbours in the next stripe are fewer indices away,
-  /// and a cut between two threads' particles runs across the short side, through fewer pairs.
-  /// In the compare-lammps scene (128 mm by 41, two threads) the second thread's particles
-  /// with a pair the first computes (World::end_step_of) fell from 216 to 104 on average, and
-  /// the work it does on them after waiting for the first from 17 to 7-9 us a step (of ~260).
+  /// and a cut between two threads' particles runs across the short side, through fewer pairs:
+  /// fewer boundary particles, whose sums wait for the other thread (World::end_step_of).
   [[nodiscard]] std::int32_t cell_at(std::int32_t cx, std::int32_t cy) const noexcept {
     return by_columns_ ? cx * ny_ + cy : cy * nx_ + cx;
   }

@@ -19,8 +19,7 @@ struct IndexRange {
 
 /// Shares start at a multiple of this many items: a whole cache line (64 bytes, the alignment
 /// of every AlignedVector) of floats, and so of doubles too. A share starting mid-line makes
-/// each of its vector loads and stores straddle two lines: on this project's machine the
-/// kick over particles [4663, 9327) took 1.6-2 times as long as over [0, 4663), in cache or not.
+/// each of its vector loads and stores straddle two lines, in cache or not.
 inline constexpr std::size_t share_alignment = 16;
 
 /// The part of [0, n) the calling thread takes inside a parallel region: thread t of T gets

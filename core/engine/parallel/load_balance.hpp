@@ -14,14 +14,14 @@
 namespace interphase {
 
 /// Where a World cuts [0, n) between its threads, moved every few steps towards equal busy
-/// time. On this project's 2-core virtual machine one core is often 20-40 % slower than the
-/// other for minutes at a time (and the particles near a serrated wall cost several times the
-/// others), so equal shares leave the faster thread waiting at every barrier.
+/// time. The particles near a serrated wall cost several times the others, and on a shared
+/// virtual machine one core may run slower than the other for minutes at a time, so equal
+/// shares would leave the faster thread waiting at every barrier.
 /// Results do not depend on where the cuts lie (World::sum_forces), only the run time.
 class LoadBalance {
  public:
   /// Steps between two moves of the cuts: long enough for the timing noise of single steps
-  /// to average out (a step of the 9,327-grain scene takes about 0.1 ms).
+  /// to average out.
   static constexpr int window = 32;
   /// No thread's share falls below this fraction of an equal share.
   static constexpr double min_relative_share = 0.25;

@@ -18,9 +18,8 @@ namespace interphase {
 /// A split barrier for the threads of one parallel region. Each thread counts its arrivals on
 /// a cache line of its own; wait() returns once every other thread has arrived as often as the
 /// caller. All threads must arrive at the same sequence of points, as at a barrier.
-/// Why not `#pragma omp barrier`: it cannot be split, and on this project's 2-core virtual
-/// machine libgomp's takes 1.45 us even when both threads come at once (it wakes waiters with a
-/// futex call), this one 0.23-0.42 us.
+/// Why not `#pragma omp barrier`: it cannot be split, and libgomp's wakes its waiters with a
+/// futex call even when every thread comes at once, where these counters are read spinning.
 class TeamSync {
  public:
   /// Sizes the counters for `threads` and sets them to zero: call from one thread, before a
