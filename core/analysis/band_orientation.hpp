@@ -157,7 +157,7 @@ inline double roscoe_angle(double psi, double beta, const OrientationInputNames&
 /// belong inside the sine and the cosine. Read the other way (sin(phi + psi) / cos(phi - psi),
 /// the two halves cancelling) Simulation A (phi 30, psi 4.9) would give theta_V = 17.1 instead
 /// of the paper's 6.5; the reading used here gives 6.50 and reproduces every theta_V of
-/// Tables 3.2 and 3.3 within their rounding (tests/unit/test_orientation.cpp).
+/// Tables 3.2 and 3.3 within their rounding (tests/unit/analysis/test_band_orientation.cpp).
 inline double vardoulakis_zeta(double phi, double psi, const OrientationInputNames& names = {}) {
   detail::check_phi_psi(phi, psi, names);
   const double s = std::sin(detail::radians(0.5 * (phi + psi))) / std::cos(detail::radians(0.5 * (phi - psi)));

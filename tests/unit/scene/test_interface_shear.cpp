@@ -1,84 +1,21 @@
-// Scene builders: rough surfaces and their roughness numbers, and the interface shear box.
+// The interface shear box (core/scene/interface_shear.hpp): its walls and dead zones, the
+// packing it places, its preparation and servo, and a smooth surface against a rough one.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <numbers>
 
 #include <interphase/core/scene/interface_shear.hpp>
-#include <interphase/core/scene/surface.hpp>
+
+#include "closeness.hpp"
 
 using namespace interphase;
 using namespace interphase::scene;
-using Catch::Matchers::WithinAbs;
-using Catch::Matchers::WithinRel;
+using namespace interphase::testing;
 
-TEST_CASE("A regular saw-tooth has exactly the asked height, width and spacing", "[scene][surface]") {
-  const double d50 = 0.7e-3;
-  const double rt = GENERATE(0.1, 1.0, 5.0), sw = GENERATE(0.5, 2.0, 10.0), sr = GENERATE(0.0, 1.0, 8.0);
-  const double x0 = 0.02, length = 0.088;
-  const Profile p = regular_saw_tooth({rt * d50, sw * d50, sr * d50, 0.5}, x0, length);
-  INFO("R_t/D50 = " << rt << ", S_w/D50 = " << sw << ", S_r/D50 = " << sr);
-  REQUIRE(p.x.front() == x0);
-  REQUIRE_THAT(p.x.back(), WithinRel(x0 + length, 1e-12));
-  // Walk the profile: each peak at height R_t, S_w/2 from the valleys beside it, S_r between teeth.
-  std::size_t peaks = 0;
-  for (std::size_t k = 1; k + 1 < p.size(); ++k) {
-    if (p.y[k] == 0.0) continue;
-    ++peaks;
-    CHECK_THAT(p.y[k], WithinRel(rt * d50, 1e-12));
-    CHECK_THAT(p.x[k] - p.x[k - 1], WithinRel(0.5 * sw * d50, 1e-9));
-    CHECK_THAT(p.x[k + 1] - p.x[k], WithinRel(0.5 * sw * d50, 1e-9));
-    if (k + 2 < p.size() && sr > 0.0 && p.y[k + 2] == 0.0 && k + 3 < p.size() && p.y[k + 3] != 0.0)
-      CHECK_THAT(p.x[k + 2] - p.x[k + 1], WithinRel(sr * d50, 1e-9));
-  }
-  const auto whole = static_cast<std::size_t>(std::floor((length + sr * d50) / ((sw + sr) * d50) + 1e-9));
-  CHECK(peaks == whole);
-  for (std::size_t k = 1; k < p.size(); ++k) CHECK(p.x[k] > p.x[k - 1]);
-}
-
-TEST_CASE("Roughness numbers match hand computations", "[scene][surface][roughness]") {
-  const double d50 = 0.7e-3;
-  struct Case {
-    double rt, sw, sr, rn;
-  };
-  // Symmetric teeth of slope s = 2 R_t / S_w: a window of one D50 on a flank rises s D50 (if the
-  // flank is at least that long), so R_n = min(s, R_t / D50); R_t is the tooth height.
-  const auto c = GENERATE(Case{1.0, 2.0, 0.0, 1.0}, Case{1.0, 4.0, 0.0, 0.5}, Case{0.1, 2.0, 0.0, 0.1},
-                          Case{5.0, 2.0, 0.0, 5.0}, Case{1.0, 2.0, 3.0, 1.0}, Case{1.0, 0.5, 1.0, 1.0});
-  const Profile p = regular_saw_tooth({c.rt * d50, c.sw * d50, c.sr * d50, 0.5}, 0.0, 0.05);
-  const Roughness r = roughness(p, d50);
-  INFO("R_t/D50 = " << c.rt << ", S_w/D50 = " << c.sw << ", S_r/D50 = " << c.sr);
-  CHECK_THAT(r.rt, WithinRel(c.rt * d50, 1e-12));
-  CHECK_THAT(r.rn, WithinRel(c.rn, 1e-9));
-  CHECK_THAT(r.r_max_l, WithinRel(c.rn * d50, 1e-9));
-}
-
-TEST_CASE("An irregular saw-tooth is reproducible from its seed and stays within its spreads", "[scene][surface]") {
-  IrregularSawTooth s;
-  s.mean = {0.7e-3, 1.4e-3, 0.7e-3, 0.5};
-  s.seed = 42;
-  const Profile a = irregular_saw_tooth(s, 0.0, 0.05), b = irregular_saw_tooth(s, 0.0, 0.05);
-  CHECK(a.x == b.x);
-  CHECK(a.y == b.y);
-  s.seed = 43;
-  CHECK(irregular_saw_tooth(s, 0.0, 0.05).y != a.y);
-  for (const double y : a.y) CHECK(y <= 0.7e-3 * 1.5 + 1e-15);
-  for (std::size_t k = 1; k < a.size(); ++k) CHECK(a.x[k] > a.x[k - 1]);
-}
-
-TEST_CASE("A measured profile is shifted onto the section, repeated and cut at its end", "[scene][surface]") {
-  Profile m;
-  m.x = {1.0, 1.001, 1.003};
-  m.y = {0.5, 0.5004, 0.5001};
-  const Profile p = place_measured_profile(m, 0.02, 0.0071);
-  CHECK(p.x.front() == 0.02);
-  CHECK_THAT(p.x.back(), WithinRel(0.0271, 1e-12));
-  CHECK_THAT(*std::min_element(p.y.begin(), p.y.end()), WithinAbs(0.0, 1e-15));
-  CHECK_THAT(*std::max_element(p.y.begin(), p.y.end()), WithinRel(0.0004, 1e-9));
-  for (std::size_t k = 1; k < p.size(); ++k) CHECK(p.x[k] > p.x[k - 1]);
-}
-
-TEST_CASE("The interface shear box has its rough section between frictionless dead zones", "[scene][interface]") {
+TEST_CASE("The interface shear box has its rough section between frictionless dead zones", "[scene]") {
   InterfaceShearSpec s;
   s.length = 0.032;
   s.height = 0.010;
@@ -109,14 +46,14 @@ TEST_CASE("The interface shear box has its rough section between frictionless de
   for (std::size_t k = 1; k < prof.size(); ++k)
     below += 0.5 * (prof.y[k] + prof.y[k - 1]) * (prof.x[k] - prof.x[k - 1]);
   CHECK_THAT(1.0 - solid / (s.length * s.height - below),
-             WithinAbs(std::max(s.target_porosity, s.expected_porosity), 0.01));
+             within_abs(std::max(s.target_porosity, s.expected_porosity), 0.01));
   for (std::size_t a = 0; a < test.world().size(); ++a)
     for (std::size_t b = a + 1; b < test.world().size(); ++b)
       REQUIRE(std::hypot(x[a] - x[b], y[a] - y[b]) >= r[a] + r[b]);
-  CHECK_THAT(test.surface_roughness().rn, WithinRel(1.0, 1e-9));  // R_t = D50, S_w = 2 D50
+  CHECK_THAT(test.surface_roughness().rn, within_rel(1.0, 1e-9));  // R_t = D50, S_w = 2 D50
 }
 
-TEST_CASE("After preparation the servo holds the normal stress within 2 %", "[scene][interface][slow]") {
+TEST_CASE("After preparation the servo holds the normal stress within 2 %", "[scene][slow]") {
   InterfaceShearSpec s;
   s.length = 0.016;
   s.height = 0.008;
@@ -126,17 +63,16 @@ TEST_CASE("After preparation the servo holds the normal stress within 2 %", "[sc
   const PreparationReport& p = test.preparation();
   INFO("porosity " << p.porosity << ", radius fraction " << p.radius_fraction << ", unbalanced force ratio "
                    << p.unbalanced_force_ratio << ", steps " << p.expansion_steps << " + " << p.consolidation_steps);
-  CHECK_THAT(p.normal_stress, WithinRel(s.normal_stress, 0.02));
+  CHECK_THAT(p.normal_stress, within_rel(s.normal_stress, 0.02));
   CHECK(p.converged);
   CHECK(p.radius_fraction == 1.0);  // the grains reach their requested sizes
   CHECK(p.porosity < 0.25);
   // Held, not only reached: the stress stays within 2 % over the next 20 000 steps.
-  test.shear([&](const ShearState& st) { CHECK_THAT(st.normal_stress, WithinRel(s.normal_stress, 0.02)); },
+  test.shear([&](const ShearState& st) { CHECK_THAT(st.normal_stress, within_rel(s.normal_stress, 0.02)); },
              [](double) {}, [&] { return test.shear_displacement() > 2.0e-5; });
 }
 
-TEST_CASE("Preparation reports every step it took, its expansion stages cut short by the wall stress",
-          "[scene][interface]") {
+TEST_CASE("Preparation reports every step it took, its expansion stages cut short by the wall stress", "[scene]") {
   InterfaceShearSpec s;
   s.length = 0.016;
   s.height = 0.008;
@@ -157,7 +93,7 @@ TEST_CASE("Preparation reports every step it took, its expansion stages cut shor
   CHECK(p.expansion_steps + p.consolidation_steps == s.max_preparation_steps);
 }
 
-TEST_CASE("A smooth surface mobilises a clearly lower peak stress ratio than a rough one", "[scene][interface][slow]") {
+TEST_CASE("A smooth surface mobilises a clearly lower peak stress ratio than a rough one", "[scene][slow]") {
   // R_t/D50 = 0.1 against Simulation A's R_t/D50 = 1 (S_w/D50 = 2), in a small box sheared
   // 0.4 mm: the rough surface interlocks with the grains, the smooth one lets them slide and
   // roll. Measured with the paper's unit-thickness disks: 0.59 against 0.80.

@@ -3,24 +3,29 @@
 // inputs, and what degenerate inputs give.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <functional>
-#include <numbers>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include <interphase/core/analysis/shear_band.hpp>
 #include <interphase/core/strain/strain.hpp>
 
+#include "closeness.hpp"
+#include "units.hpp"
+
 using namespace interphase;
 using namespace interphase::analysis;
 using Catch::Matchers::Contains;
-using Catch::Matchers::WithinAbs;
+using interphase::testing::deg;
+using interphase::testing::within_abs;
 
 namespace {
 
 constexpr double d50 = 0.7e-3;
-constexpr double deg = std::numbers::pi / 180.0;
 
 /// A box of 40 D50 with a rough surface 1 D50 high: the frame of the column tests.
 BandFrame column_frame() {
@@ -72,8 +77,9 @@ strain::StrainField shear_field(
   for (std::size_t k = 0; k < g.size(); ++k) {
     const double x = g.x_of(k), y = g.y_of(k);
     f.inside[k] = inside(x, y);
-    f.strain[k] = f.inside[k] ? strain::SymmetricStrain{0.0, 0.0, 0.5 * gamma(x, y)}
-                              : strain::SymmetricStrain{detail::nan, detail::nan, detail::nan};
+    f.strain[k] = f.inside[k]
+                      ? strain::SymmetricStrain{0.0, 0.0, 0.5 * gamma(x, y)}
+                      : strain::SymmetricStrain{analysis::detail::nan, analysis::detail::nan, analysis::detail::nan};
   }
   return f;
 }
@@ -145,21 +151,21 @@ BandFrame layer_frame() {
 // ---- the rule shared by both thicknesses ----------------------------------------------------------
 
 TEST_CASE("locate_band: the half level of a box, noise dips of fewer than three samples, the band's median",
-          "[bands][rule]") {
+          "[analysis]") {
   // q = 1 from z = 0 to 10, 0.1 above, up to z = 30; samples every 1.
   std::vector<ProfileSample> box;
   for (int z = 0; z <= 30; ++z) box.push_back({double(z), z <= 10 ? 1.0 : 0.1});
   BandEdges e = locate_band(box);
   REQUIRE(e.found);
-  CHECK_THAT(e.thickness_d50, WithinAbs(10.5, 1e-12));  // half-way between the last 1 and the first 0.1
-  CHECK_THAT(e.background, WithinAbs(0.1, 1e-12));
-  CHECK_THAT(e.level, WithinAbs(0.55, 1e-12));
+  CHECK_THAT(e.thickness_d50, within_abs(10.5, 1e-12));  // half-way between the last 1 and the first 0.1
+  CHECK_THAT(e.background, within_abs(0.1, 1e-12));
+  CHECK_THAT(e.level, within_abs(0.55, 1e-12));
 
   // A dip of two samples inside the band is noise; one of three is the edge.
   std::vector<ProfileSample> dip2 = box, dip3 = box;
   dip2[4].value = dip2[5].value = 0.3;
   dip3[4].value = dip3[5].value = dip3[6].value = 0.3;
-  CHECK_THAT(locate_band(dip2).thickness_d50, WithinAbs(10.5, 1e-9));
+  CHECK_THAT(locate_band(dip2).thickness_d50, within_abs(10.5, 1e-9));
   CHECK(locate_band(dip3).thickness_d50 < 4.0);
 
   // One spike does not set the band's value: q_0 is the band's median, not its maximum.
@@ -167,8 +173,8 @@ TEST_CASE("locate_band: the half level of a box, noise dips of fewer than three 
   spike[3].value = 5.0;
   e = locate_band(spike);
   REQUIRE(e.found);
-  CHECK_THAT(e.peak, WithinAbs(1.0, 1e-12));
-  CHECK_THAT(e.thickness_d50, WithinAbs(10.5, 1e-12));
+  CHECK_THAT(e.peak, within_abs(1.0, 1e-12));
+  CHECK_THAT(e.thickness_d50, within_abs(10.5, 1e-12));
 
   // A band scattered between 1 and 1.6 whose edge is a ramp down to 0.1 at z = 20: its value
   // is the median 1, not the maximum 1.6, so the edge is at 1 - 0.09 (z - 10) = 0.55, z = 15
@@ -178,13 +184,13 @@ TEST_CASE("locate_band: the half level of a box, noise dips of fewer than three 
     ramp.push_back({double(z), z <= 10 ? (z % 2 ? 1.6 : 1.0) : std::max(0.1, 1.0 - 0.09 * (z - 10))});
   e = locate_band(ramp);
   REQUIRE(e.found);
-  CHECK_THAT(e.peak, WithinAbs(1.0, 1e-12));
-  CHECK_THAT(e.thickness_d50, WithinAbs(15.0, 1e-9));
+  CHECK_THAT(e.peak, within_abs(1.0, 1e-12));
+  CHECK_THAT(e.thickness_d50, within_abs(15.0, 1e-9));
 }
 
 // ---- (a) column profiles -------------------------------------------------------------------------
 
-TEST_CASE("A column with a linear ramp of known width gives the band thickness within one bin", "[bands][column]") {
+TEST_CASE("A column with a linear ramp of known width gives the band thickness within one bin", "[analysis]") {
   const double width = GENERATE(4.0, 6.5, 10.0, 13.0);
   const double b = GENERATE(0.0, 0.2);
   const auto seed = GENERATE(1u, 2u, 3u, 4u, 5u);
@@ -193,14 +199,14 @@ TEST_CASE("A column with a linear ramp of known width gives the band thickness w
   const ColumnBand band = column_band(column, ub, column_frame());
   INFO("W = " << width << ", b = " << b << ", seed " << seed << ": " << band.edges.reason);
   REQUIRE(band.found());
-  CHECK_THAT(band.thickness_d50(), WithinAbs(width, 1.0));
+  CHECK_THAT(band.thickness_d50(), within_abs(width, 1.0));
   CHECK_FALSE(band.edges.reaches_top);
   CHECK(band.drop > 0.5 * (1.0 - b));  // a linear interpolation between bin centres cuts the corners of the ramp
   CHECK(band.edges.peak > 0.6 * (1.0 - b) / width);  // the band's gradient (the filter lowers it at the edges)
   CHECK(band.edges.peak < 1.6 * (1.0 - b) / width);
 }
 
-TEST_CASE("The column thickness follows the bin width: half-D50 bins give it within half a D50", "[bands][column]") {
+TEST_CASE("The column thickness follows the bin width: half-D50 bins give it within half a D50", "[analysis]") {
   const auto seed = GENERATE(7u, 8u, 9u);
   const double ub = -2.0e-3;
   std::vector<ColumnParticle> column;
@@ -211,19 +217,19 @@ TEST_CASE("The column thickness follows the bin width: half-D50 bins give it wit
   const ColumnBand band = column_band(column, ub, column_frame(), 0.5);
   INFO(band.edges.reason);
   REQUIRE(band.found());
-  CHECK_THAT(band.thickness_d50(), WithinAbs(8.0, 0.5));
+  CHECK_THAT(band.thickness_d50(), within_abs(8.0, 0.5));
   CHECK(band.bins.front().z == -0.75);  // bins start at the surface top: [-1, -0.5) is the first
 }
 
-TEST_CASE("The column band does not depend on the sign of the boundary motion", "[bands][column]") {
+TEST_CASE("The column band does not depend on the sign of the boundary motion", "[analysis]") {
   const auto left = ramp_column(9.0, 0.1, 0.02, 3, -1e-3), right = ramp_column(9.0, 0.1, 0.02, 3, 1e-3);
   const ColumnBand a = column_band(left, -1e-3, column_frame()), b = column_band(right, 1e-3, column_frame());
   REQUIRE(a.found());
   REQUIRE(b.found());
-  CHECK_THAT(a.thickness_d50(), WithinAbs(b.thickness_d50(), 1e-9));
+  CHECK_THAT(a.thickness_d50(), within_abs(b.thickness_d50(), 1e-9));
 }
 
-TEST_CASE("Degenerate columns give no band, with the reason and NaN lengths", "[bands][column]") {
+TEST_CASE("Degenerate columns give no band, with the reason and NaN lengths", "[analysis]") {
   const BandFrame f = column_frame();
   SECTION("an empty column") {
     const ColumnBand band = column_band({}, -1e-3, f);
@@ -265,7 +271,7 @@ TEST_CASE("Degenerate columns give no band, with the reason and NaN lengths", "[
   }
 }
 
-TEST_CASE("A band thicker than half the sample is refused or flagged as unreliable", "[bands][column]") {
+TEST_CASE("A band thicker than half the sample is refused or flagged as unreliable", "[analysis]") {
   // The far field is taken from the upper half: a band of 25 D50 in a column of 39.5 reaches
   // into it (the sample-height effect of section 3.4.3). With little noise (0.5 % of the
   // boundary displacement) that is seen; with much more the band's own gradient is no longer
@@ -281,8 +287,7 @@ TEST_CASE("A band thicker than half the sample is refused or flagged as unreliab
 
 // ---- (b) strain fields -----------------------------------------------------------------------------
 
-TEST_CASE("Simple shear confined to a layer gives the strain band thickness within one grid spacing",
-          "[bands][strain]") {
+TEST_CASE("Simple shear confined to a layer gives the strain band thickness within one grid spacing", "[analysis]") {
   const double thickness = GENERATE(6.0, 10.0, 15.5);
   const auto [ref, cur] = sheared_layer(thickness, 0.05, 11);
   const strain::Particles p = ref.view(), q = cur.view();
@@ -291,8 +296,8 @@ TEST_CASE("Simple shear confined to a layer gives the strain band thickness with
   const StrainBand band = strain_band(field, layer_frame());
   INFO("T = " << thickness << ": " << band.edges.reason);
   REQUIRE(band.found());
-  CHECK_THAT(band.thickness_d50(), WithinAbs(thickness, 1.0));
-  CHECK_THAT(band.edges.peak, WithinAbs(0.05, 0.01));
+  CHECK_THAT(band.thickness_d50(), within_abs(thickness, 1.0));
+  CHECK_THAT(band.edges.peak, within_abs(0.05, 0.01));
   CHECK(band.edges.background < 0.005);
   CHECK_FALSE(band.edges.reaches_top);
 
@@ -300,10 +305,10 @@ TEST_CASE("Simple shear confined to a layer gives the strain band thickness with
   const strain::Grid fine = strain::grid_over(p, strain::AbsoluteSpacing{0.5 * d50, 0.5 * d50});
   const StrainBand b2 = strain_band(strain::compute_strain<strain::GreenStrain>(p, q, fine), layer_frame());
   REQUIRE(b2.found());
-  CHECK_THAT(b2.thickness_d50(), WithinAbs(thickness, 0.5));
+  CHECK_THAT(b2.thickness_d50(), within_abs(thickness, 0.5));
 }
 
-TEST_CASE("Rows outside the rough section and masked points do not enter the strain profile", "[bands][strain]") {
+TEST_CASE("Rows outside the rough section and masked points do not enter the strain profile", "[analysis]") {
   // A band 6 thick over the rough section and 20 thick over the dead zones; masked points
   // inside the band carry a huge strain that must not count.
   const strain::StrainField f = shear_field(
@@ -314,12 +319,12 @@ TEST_CASE("Rows outside the rough section and masked points do not enter the str
     if (!g.inside[k]) g.strain[k] = {0.0, 0.0, 50.0};  // what a careless average would pick up
   const StrainBand band = strain_band(g, unit_frame());
   REQUIRE(band.found());
-  CHECK_THAT(band.thickness_d50(), WithinAbs(6.5, 1e-9));  // 1 at y = 6, 0 at y = 7: half-way
-  CHECK_THAT(band.edges.peak, WithinAbs(1.0, 1e-12));
+  CHECK_THAT(band.thickness_d50(), within_abs(6.5, 1e-9));  // 1 at y = 6, 0 at y = 7: half-way
+  CHECK_THAT(band.edges.peak, within_abs(1.0, 1e-12));
   CHECK(band.rows.front().points == 92);  // 101 points of the rough section less the 9 masked
 }
 
-TEST_CASE("Degenerate strain fields give no band, with the reason", "[bands][strain]") {
+TEST_CASE("Degenerate strain fields give no band, with the reason", "[analysis]") {
   SECTION("no strain at all") {
     const StrainBand band = strain_band(shear_field(unit_grid(), [](double, double) { return 0.0; }), unit_frame());
     CHECK_FALSE(band.found());
@@ -347,7 +352,7 @@ TEST_CASE("Degenerate strain fields give no band, with the reason", "[bands][str
 
 // ---- (c) the mound ---------------------------------------------------------------------------------
 
-TEST_CASE("A mound-shaped zone gives its peak height and position", "[bands][mound]") {
+TEST_CASE("A mound-shaped zone gives its peak height and position", "[analysis]") {
   // Strain 1 under a triangle 8 D50 high at the ends of the rough section and 25 at x = 70,
   // a little noise elsewhere.
   std::mt19937_64 rng(2);
@@ -365,13 +370,13 @@ TEST_CASE("A mound-shaped zone gives its peak height and position", "[bands][mou
   const Mound m = mound_of(f, band, unit_frame());
   INFO(m.reason);
   REQUIRE(m.found);
-  CHECK_THAT(m.height_d50, WithinAbs(25.0, 1.0));
-  CHECK_THAT(m.x, WithinAbs(70.0, 2.0));
+  CHECK_THAT(m.height_d50, within_abs(25.0, 1.0));
+  CHECK_THAT(m.x, within_abs(70.0, 2.0));
   CHECK_FALSE(m.reaches_top);
   CHECK(m.height_d50 > band.thickness_d50() + 5.0);  // the mound stands above the band's average
 }
 
-TEST_CASE("A high-strain patch not touching the surface is no mound", "[bands][mound]") {
+TEST_CASE("A high-strain patch not touching the surface is no mound", "[analysis]") {
   // A band of 5 at the surface and a detached patch at heights 20 to 24: the mound is the band.
   const strain::StrainField f = shear_field(unit_grid(), [](double x, double y) {
     if (y <= 5.0) return 1.0;
@@ -381,12 +386,12 @@ TEST_CASE("A high-strain patch not touching the surface is no mound", "[bands][m
   REQUIRE(band.found());
   const Mound m = mound_of(f, band, unit_frame());
   REQUIRE(m.found);
-  CHECK_THAT(m.height_d50, WithinAbs(6.0, 1e-9));  // the smoothed edge: y = 6 holds 1/3 of the band's strain
+  CHECK_THAT(m.height_d50, within_abs(6.0, 1e-9));  // the smoothed edge: y = 6 holds 1/3 of the band's strain
 }
 
 // ---- (d) orientations ------------------------------------------------------------------------------
 
-TEST_CASE("The principal axis of an inclined band gives its angle within 1 degree", "[bands][orientation]") {
+TEST_CASE("The principal axis of an inclined band gives its angle within 1 degree", "[analysis]") {
   const double angle = GENERATE(0.0, 15.0, -26.0, 40.0, 75.0, 90.0);  // counter-clockwise from +x
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> noise(0.0, 0.05);
@@ -398,16 +403,16 @@ TEST_CASE("The principal axis of an inclined band gives its angle within 1 degre
   const BandAxis a = principal_axis(f, region, unit_frame());
   INFO("angle " << angle << ": " << a.reason);
   REQUIRE(a.found);
-  CHECK_THAT(strain::detail::axis_angle(a.from_plus_x_deg - angle), WithinAbs(0.0, 1.0));  // modulo 180
+  CHECK_THAT(strain::detail::axis_angle(a.from_plus_x_deg - angle), within_abs(0.0, 1.0));  // modulo 180
   // The paper's frame is the mirror image: a band rising towards -x is positive.
-  CHECK_THAT(strain::detail::axis_angle(a.theta_deg + angle), WithinAbs(0.0, 1.0));
-  CHECK_THAT(a.cx, WithinAbs(60.0, 0.5));
-  CHECK_THAT(a.cy, WithinAbs(20.0, 0.5));
-  CHECK_THAT(a.length_d50, WithinAbs(33.0, 3.0));
+  CHECK_THAT(strain::detail::axis_angle(a.theta_deg + angle), within_abs(0.0, 1.0));
+  CHECK_THAT(a.cx, within_abs(60.0, 0.5));
+  CHECK_THAT(a.cy, within_abs(20.0, 0.5));
+  CHECK_THAT(a.length_d50, within_abs(33.0, 3.0));
   CHECK(a.elongation > 5.0);
 }
 
-TEST_CASE("paper_angle mirrors a line into the -x frame of band_orientation.hpp", "[bands][orientation]") {
+TEST_CASE("paper_angle mirrors a line into the -x frame of band_orientation.hpp", "[analysis]") {
   CHECK(paper_angle(-26.0) == 26.0);  // rising towards -x
   CHECK(paper_angle(19.0) == -19.0);  // rising towards +x
   CHECK(paper_angle(0.0) == 0.0);
@@ -415,7 +420,7 @@ TEST_CASE("paper_angle mirrors a line into the -x frame of band_orientation.hpp"
   CHECK(paper_angle(154.0) == 26.0);
 }
 
-TEST_CASE("S2 along the surface and rupture bands at both ends come back with their angles", "[bands][orientation]") {
+TEST_CASE("S2 along the surface and rupture bands at both ends come back with their angles", "[analysis]") {
   // S2: strain 1 from the surface to 6 D50 over the rough section. Above it, at 0.4: at the
   // right end a band rising towards -x at 26 degrees (the paper's right-end S1), at the left
   // end one rising towards +x at 19 degrees (in the paper's frame -19).
@@ -430,29 +435,29 @@ TEST_CASE("S2 along the surface and rupture bands at both ends come back with th
   const BandFrame frame = unit_frame();
   const StrainBand band = strain_band(f, frame);
   REQUIRE(band.found());
-  CHECK_THAT(band.thickness_d50(), WithinAbs(6.0, 1.0));
+  CHECK_THAT(band.thickness_d50(), within_abs(6.0, 1.0));
 
   const BandAxis s2 = s2_orientation(f, band, frame);
   INFO(s2.reason);
   REQUIRE(s2.found);
-  CHECK_THAT(s2.theta_deg, WithinAbs(0.0, 0.5));
-  CHECK_THAT(s2.length_d50, WithinAbs(100.0, 5.0));
+  CHECK_THAT(s2.theta_deg, within_abs(0.0, 0.5));
+  CHECK_THAT(s2.length_d50, within_abs(100.0, 5.0));
 
   const RuptureBand right = rupture_orientation(f, band, frame, SurfaceEnd::right);
   INFO(right.band.reason);
   REQUIRE(right.band.found);
-  CHECK_THAT(right.band.theta_deg, WithinAbs(26.0, 2.0));
+  CHECK_THAT(right.band.theta_deg, within_abs(26.0, 2.0));
   CHECK(right.band.cx > 80.0);
   const RuptureBand left = rupture_orientation(f, band, frame, SurfaceEnd::left);
   REQUIRE(left.band.found);
-  CHECK_THAT(left.band.theta_deg, WithinAbs(-19.0, 2.0));
+  CHECK_THAT(left.band.theta_deg, within_abs(-19.0, 2.0));
   CHECK(left.band.cx < 40.0);
   // The whole window is dominated by S2: nearly horizontal.
   REQUIRE(right.window.found);
   CHECK(std::abs(right.window.theta_deg) < 5.0);
 }
 
-TEST_CASE("Degenerate regions have no orientation, with the reason", "[bands][orientation]") {
+TEST_CASE("Degenerate regions have no orientation, with the reason", "[analysis]") {
   const strain::StrainField f =
       shear_field(unit_grid(), [](double x, double y) { return std::hypot(x - 60.0, y - 20.0) <= 5.0 ? 1.0 : 0.0; });
   std::vector<std::uint8_t> region(f.size());
@@ -476,28 +481,28 @@ TEST_CASE("Degenerate regions have no orientation, with the reason", "[bands][or
 
 // ---- (e) theory inputs -----------------------------------------------------------------------------
 
-TEST_CASE("phi_p is the arctangent of the peak stress ratio", "[bands][theory]") {
-  CHECK_THAT(friction_angle_deg(std::tan(30.0 * deg)), WithinAbs(30.0, 1e-12));
-  CHECK_THAT(friction_angle_deg(0.215), WithinAbs(12.13, 0.01));  // surface B of the paper
+TEST_CASE("phi_p is the arctangent of the peak stress ratio", "[analysis]") {
+  CHECK_THAT(friction_angle_deg(std::tan(30.0 * deg)), within_abs(30.0, 1e-12));
+  CHECK_THAT(friction_angle_deg(0.215), within_abs(12.13, 0.01));  // surface B of the paper
   CHECK(std::isnan(friction_angle_deg(0.0)));
   CHECK(std::isnan(friction_angle_deg(-0.3)));
 }
 
-TEST_CASE("The sampling regions are the paper's, over the displaced surface", "[bands][theory]") {
+TEST_CASE("The sampling regions are the paper's, over the displaced surface", "[analysis]") {
   BandFrame f;
   f.d50 = 0.7e-3, f.rough_x0 = 0.020, f.rough_x1 = 0.108, f.box_height = 0.028;
   const SamplingRegions r = sampling_regions(f, -1e-3);
-  CHECK_THAT(r.lower_half.x0, WithinAbs(0.019, 1e-15));
-  CHECK_THAT(r.lower_half.x1, WithinAbs(0.107, 1e-15));
+  CHECK_THAT(r.lower_half.x0, within_abs(0.019, 1e-15));
+  CHECK_THAT(r.lower_half.x1, within_abs(0.107, 1e-15));
   CHECK(r.lower_half.y0 == 0.0);
-  CHECK_THAT(r.lower_half.y1, WithinAbs(0.014, 1e-15));
-  CHECK_THAT(r.right_third.x0, WithinAbs(0.107 - 0.088 / 3.0, 1e-15));
-  CHECK_THAT(r.right_third.x1, WithinAbs(0.107, 1e-15));
-  CHECK_THAT(r.left_third.x1, WithinAbs(0.019 + 0.088 / 3.0, 1e-15));
-  CHECK_THAT(r.right_third.y1, WithinAbs(0.014, 1e-15));
+  CHECK_THAT(r.lower_half.y1, within_abs(0.014, 1e-15));
+  CHECK_THAT(r.right_third.x0, within_abs(0.107 - 0.088 / 3.0, 1e-15));
+  CHECK_THAT(r.right_third.x1, within_abs(0.107, 1e-15));
+  CHECK_THAT(r.left_third.x1, within_abs(0.019 + 0.088 / 3.0, 1e-15));
+  CHECK_THAT(r.right_third.y1, within_abs(0.014, 1e-15));
 }
 
-TEST_CASE("psi_p and beta of a region come from its own increments and give the four theories", "[bands][theory]") {
+TEST_CASE("psi_p and beta of a region come from its own increments and give the four theories", "[analysis]") {
   // In the region: simple shear du_x/dy = 0.02 with a dilation e_yy = 0.002; outside it a
   // compression that would change both if it were averaged in.
   const strain::Grid g = unit_grid();
@@ -510,11 +515,11 @@ TEST_CASE("psi_p and beta of a region come from its own increments and give the 
   const RegionTheory t = region_theory(30.0, f, region);
   INFO(t.reason);
   REQUIRE(t.theory);
-  CHECK_THAT(t.dilation.psi_deg, WithinAbs(psi, 1e-9));
+  CHECK_THAT(t.dilation.psi_deg, within_abs(psi, 1e-9));
   // Compressive principal direction of this shear: -x frame, 45 + psi/2 from the mirrored
   // e1 direction; Roscoe's zero extension line of simple shear is horizontal.
-  CHECK_THAT(t.theory->theta_R, WithinAbs(0.0, 1e-9));
-  CHECK_THAT(t.theory->theta_C, WithinAbs(0.5 * (30.0 - psi), 1e-9));
+  CHECK_THAT(t.theory->theta_R, within_abs(0.0, 1e-9));
+  CHECK_THAT(t.theory->theta_C, within_abs(0.5 * (30.0 - psi), 1e-9));
   CHECK(t.dilation.points == 101 * 21);
 
   const RegionTheory none = region_theory(30.0, f, {200.0, 0.0, 300.0, 10.0});

@@ -5,23 +5,23 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numbers>
 #include <string>
 #include <vector>
 
-#include "interphase/core/analysis/band_orientation.hpp"
-#include "interphase/core/analysis/stress_peak.hpp"
-#include "interphase/core/error.hpp"
+#include <interphase/core/analysis/band_orientation.hpp>
+#include <interphase/core/error.hpp>
+
+#include "closeness.hpp"
+#include "units.hpp"
 
 using namespace interphase::analysis;
 using Catch::Matchers::Contains;
-using Catch::Matchers::WithinAbs;
-using Catch::Matchers::WithinRel;
 using interphase::InputError;
+using interphase::testing::deg;
+using interphase::testing::within_abs;
+using interphase::testing::within_rel;
 
 namespace {
-
-constexpr double deg = std::numbers::pi / 180.0;
 
 /// One row of Table 3.2 or 3.3: the inputs and the four theoretical columns, as printed.
 struct TableRow {
@@ -164,7 +164,7 @@ std::string rejection(double phi, double psi, double beta) {
 }  // namespace
 
 TEST_CASE("Every theoretical cell of Tables 3.2 and 3.3 follows from its row's inputs within the table's rounding",
-          "[analysis][orientation]") {
+          "[analysis]") {
   const TableRow r = GENERATE(from_range(table_rows));
   const Column c = GENERATE(Column::C, Column::R, Column::V, Column::A);
   if (is_inconsistent(r, c)) {
@@ -174,19 +174,19 @@ TEST_CASE("Every theoretical cell of Tables 3.2 and 3.3 follows from its row's i
     INFO("Table " << r.table << " row " << r.simulation << " " << column_name(c) << ": printed " << printed(r, c)
                   << ", engine at the printed inputs " << engine(r.phi, r.psi, r.beta, c) << ", consistent range ["
                   << ok.lo << ", " << ok.hi << "]");
-    CHECK_THAT(printed(r, c), WithinAbs(ok.mid(), ok.half()));
+    CHECK_THAT(printed(r, c), within_abs(ok.mid(), ok.half()));
   }
 }
 
 TEST_CASE("Where a table disagrees with its own inputs, the engine follows the formula and the table cell is listed",
-          "[analysis][orientation]") {
+          "[analysis]") {
   const Inconsistent x = GENERATE(from_range(inconsistent_cells));
   const TableRow& r = row_of(x);
   INFO("Table " << x.table << " row " << x.simulation << " " << column_name(x.column) << ": " << x.why);
   REQUIRE(x.column == Column::R);  // the only kind found; the checks below are Roscoe's
 
   // The engine gives Eq. 3-7 at the printed inputs ...
-  CHECK_THAT(engine(r.phi, r.psi, r.beta, x.column), WithinAbs(r.beta - (45.0 - r.psi / 2.0), 1e-12));
+  CHECK_THAT(engine(r.phi, r.psi, r.beta, x.column), within_abs(r.beta - (45.0 - r.psi / 2.0), 1e-12));
   // ... and the printed cell really is outside what the inputs allow (so that this exception
   // cannot outlive a correction of the table or of the formula).
   CHECK_FALSE(consistent_interval(r, x.column).contains(printed(r, x.column)));
@@ -198,26 +198,26 @@ TEST_CASE("Where a table disagrees with its own inputs, the engine follows the f
 }
 
 TEST_CASE("Simulation A of the text gives theta_C 12.6, theta_V 6.5, theta_A 6.3 and Roscoe's formula 1.45",
-          "[analysis][orientation]") {
+          "[analysis]") {
   const BandOrientations o = band_orientations(30.0, 4.9, 44.0);
-  CHECK_THAT(o.theta_C, WithinAbs(12.55, 1e-12));  // printed 12.6
-  CHECK_THAT(o.theta_V, WithinAbs(6.5, 0.05));
-  CHECK_THAT(o.theta_A, WithinAbs(6.275, 1e-12));  // printed 6.3
+  CHECK_THAT(o.theta_C, within_abs(12.55, 1e-12));  // printed 12.6
+  CHECK_THAT(o.theta_V, within_abs(6.5, 0.05));
+  CHECK_THAT(o.theta_A, within_abs(6.275, 1e-12));  // printed 6.3
   // The text's 1.0 is the inconsistent Table 3.2 A cell above: Eq. 3-7 gives 1.45.
-  CHECK_THAT(o.theta_R, WithinAbs(1.45, 1e-12));
-  CHECK_THAT(o.zeta, WithinAbs(std::asin(std::sin(17.45 * deg) / std::cos(12.55 * deg)) / deg, 1e-12));
+  CHECK_THAT(o.theta_R, within_abs(1.45, 1e-12));
+  CHECK_THAT(o.zeta, within_abs(std::asin(std::sin(17.45 * deg) / std::cos(12.55 * deg)) / deg, 1e-12));
 }
 
 TEST_CASE("Eq. 3-9 is read with the halves inside the sine and the cosine, the reading that gives theta_V = 6.5 for A",
-          "[analysis][orientation]") {
+          "[analysis]") {
   // sin zeta = sin((phi + psi)/2) / cos((phi - psi)/2) -- this engine -- gives 6.50; the other
   // reading of "sin(phi + psi)/2 over cos(phi - psi)/2", (sin(phi + psi)/2) / (cos(phi - psi)/2)
   // = sin(phi + psi) / cos(phi - psi), gives 17.1, far from the paper's 6.5.
   const auto other_theta_V = [](double phi, double psi) {
     return 0.5 * (std::asin(std::sin((phi + psi) * deg) / std::cos((phi - psi) * deg)) / deg - psi);
   };
-  CHECK_THAT(other_theta_V(30.0, 4.9), WithinAbs(17.14, 0.01));
-  CHECK_THAT(vardoulakis_angle(30.0, 4.9), WithinAbs(6.496, 0.001));
+  CHECK_THAT(other_theta_V(30.0, 4.9), within_abs(17.14, 0.01));
+  CHECK_THAT(vardoulakis_angle(30.0, 4.9), within_abs(6.496, 0.001));
   // The other reading misses every theta_V of both tables, by 4.2 to 11.2 degrees, while this
   // one matches them all (the first test).
   const TableRow r = GENERATE(from_range(table_rows));
@@ -225,7 +225,7 @@ TEST_CASE("Eq. 3-9 is read with the halves inside the sine and the cosine, the r
   CHECK(std::abs(other_theta_V(r.phi, r.psi) - r.theta_V) > 4.0);
 }
 
-TEST_CASE("Vardoulakis' solution reduces to Arthur's when phi - psi is small (Eq. 3-10)", "[analysis][orientation]") {
+TEST_CASE("Vardoulakis' solution reduces to Arthur's when phi - psi is small (Eq. 3-10)", "[analysis]") {
   // theta_V - theta_A = tan(m) delta^2 / 16 + O(delta^4) in radians, with m = (phi + psi)/2
   // and delta = phi - psi: the difference vanishes to second order.
   const double m = GENERATE(5.0, 15.0, 30.0, 45.0);
@@ -234,49 +234,48 @@ TEST_CASE("Vardoulakis' solution reduces to Arthur's when phi - psi is small (Eq
   INFO("phi " << phi << ", psi " << psi);
   const double difference = vardoulakis_angle(phi, psi) - arthur_angle(phi, psi);
   const double leading_term = std::tan(m * deg) * (delta * deg) * (delta * deg) / 16.0 / deg;
-  CHECK_THAT(difference, WithinRel(leading_term, 1e-3));
+  CHECK_THAT(difference, within_rel(leading_term, 1e-3));
   CHECK(difference < 0.02 * delta);  // a vanishing fraction of theta_A = delta/4 itself
 }
 
-TEST_CASE("Roscoe's band lies on the zero extension line: theta_R = beta - (45 - psi/2)", "[analysis][orientation]") {
+TEST_CASE("Roscoe's band lies on the zero extension line: theta_R = beta - (45 - psi/2)", "[analysis]") {
   const double psi = GENERATE(-20.0, -2.5, 0.0, 4.9, 12.6, 40.0);
   const double beta = GENERATE(-30.0, 0.0, 30.0, 44.0, 75.0, 90.0);  // beta - alpha > -90: no reduction
   INFO("psi " << psi << ", beta " << beta);
-  CHECK_THAT(roscoe_alpha(psi), WithinAbs(45.0 - psi / 2.0, 1e-12));
-  CHECK_THAT(roscoe_angle(psi, beta), WithinAbs(beta - (45.0 - psi / 2.0), 1e-12));
-  CHECK_THAT(band_orientations(50.0, psi, beta).theta_R, WithinAbs(beta - (45.0 - psi / 2.0), 1e-12));
+  CHECK_THAT(roscoe_alpha(psi), within_abs(45.0 - psi / 2.0, 1e-12));
+  CHECK_THAT(roscoe_angle(psi, beta), within_abs(beta - (45.0 - psi / 2.0), 1e-12));
+  CHECK_THAT(band_orientations(50.0, psi, beta).theta_R, within_abs(beta - (45.0 - psi / 2.0), 1e-12));
 }
 
-TEST_CASE("Roscoe's angle is the angle of a line, reduced to (-90, 90]", "[analysis][orientation]") {
+TEST_CASE("Roscoe's angle is the angle of a line, reduced to (-90, 90]", "[analysis]") {
   // beta = -80, psi = -10: beta - alpha = -80 - 50 = -130, the same line as 50.
-  CHECK_THAT(roscoe_angle(-10.0, -80.0), WithinAbs(50.0, 1e-12));
-  CHECK_THAT(roscoe_angle(0.0, -45.0), WithinAbs(90.0, 1e-12));  // -90 is named 90
-  CHECK_THAT(roscoe_angle(0.0, 45.0), WithinAbs(0.0, 1e-12));    // no dilation: 45 degrees from beta
+  CHECK_THAT(roscoe_angle(-10.0, -80.0), within_abs(50.0, 1e-12));
+  CHECK_THAT(roscoe_angle(0.0, -45.0), within_abs(90.0, 1e-12));  // -90 is named 90
+  CHECK_THAT(roscoe_angle(0.0, 45.0), within_abs(0.0, 1e-12));    // no dilation: 45 degrees from beta
 }
 
-TEST_CASE("Mohr-Coulomb's band depends on phi - psi alone and is twice Arthur's", "[analysis][orientation]") {
+TEST_CASE("Mohr-Coulomb's band depends on phi - psi alone and is twice Arthur's", "[analysis]") {
   const double phi = GENERATE(10.0, 30.0, 60.0);
   const double psi = GENERATE(-15.0, 0.0, 4.9, 9.0);
   const double shift = GENERATE(-5.0, 7.0);
   INFO("phi " << phi << ", psi " << psi << ", shift " << shift);
-  CHECK_THAT(mohr_coulomb_angle(phi, psi), WithinAbs(0.5 * (phi - psi), 1e-12));
-  CHECK_THAT(mohr_coulomb_angle(phi + shift, psi + shift), WithinAbs(mohr_coulomb_angle(phi, psi), 1e-12));
-  CHECK_THAT(mohr_coulomb_angle(phi, psi), WithinAbs(2.0 * arthur_angle(phi, psi), 1e-12));
+  CHECK_THAT(mohr_coulomb_angle(phi, psi), within_abs(0.5 * (phi - psi), 1e-12));
+  CHECK_THAT(mohr_coulomb_angle(phi + shift, psi + shift), within_abs(mohr_coulomb_angle(phi, psi), 1e-12));
+  CHECK_THAT(mohr_coulomb_angle(phi, psi), within_abs(2.0 * arthur_angle(phi, psi), 1e-12));
 }
 
-TEST_CASE("Without dilation Mohr-Coulomb gives phi/2, Arthur phi/4 and Vardoulakis asin(tan(phi/2))/2",
-          "[analysis][orientation]") {
+TEST_CASE("Without dilation Mohr-Coulomb gives phi/2, Arthur phi/4 and Vardoulakis asin(tan(phi/2))/2", "[analysis]") {
   const double phi = GENERATE(5.0, 20.0, 30.0, 45.0, 80.0);
   INFO("phi " << phi);
   const BandOrientations o = band_orientations(phi, 0.0, 45.0);
-  CHECK_THAT(o.theta_C, WithinAbs(phi / 2.0, 1e-12));
-  CHECK_THAT(o.theta_A, WithinAbs(phi / 4.0, 1e-12));
-  CHECK_THAT(o.theta_V, WithinAbs(0.5 * std::asin(std::tan(phi / 2.0 * deg)) / deg, 1e-12));
-  CHECK_THAT(o.theta_R, WithinAbs(0.0, 1e-12));
+  CHECK_THAT(o.theta_C, within_abs(phi / 2.0, 1e-12));
+  CHECK_THAT(o.theta_A, within_abs(phi / 4.0, 1e-12));
+  CHECK_THAT(o.theta_V, within_abs(0.5 * std::asin(std::tan(phi / 2.0 * deg)) / deg, 1e-12));
+  CHECK_THAT(o.theta_R, within_abs(0.0, 1e-12));
 }
 
 TEST_CASE("Vardoulakis lies between Arthur and Mohr-Coulomb when phi + psi > 0, equals Arthur at psi = -phi",
-          "[analysis][orientation]") {
+          "[analysis]") {
   // From Eq. 3-9: zeta <= phi exactly when phi <= 90, and zeta >= (phi + psi)/2 exactly when
   // phi + psi >= 0, i.e. theta_A <= theta_V <= theta_C; at psi = -phi, zeta = 0.
   const double phi = GENERATE(1.0, 12.2, 30.0, 60.0, 89.0);
@@ -290,21 +289,20 @@ TEST_CASE("Vardoulakis lies between Arthur and Mohr-Coulomb when phi + psi > 0, 
   else
     CHECK(o.theta_V < o.theta_A);
   const BandOrientations mirror = band_orientations(phi, -phi, 0.0);
-  CHECK_THAT(mirror.zeta, WithinAbs(0.0, 1e-12));
-  CHECK_THAT(mirror.theta_V, WithinAbs(mirror.theta_A, 1e-12));
-  CHECK_THAT(mirror.theta_V, WithinAbs(phi / 2.0, 1e-12));
+  CHECK_THAT(mirror.zeta, within_abs(0.0, 1e-12));
+  CHECK_THAT(mirror.theta_V, within_abs(mirror.theta_A, 1e-12));
+  CHECK_THAT(mirror.theta_V, within_abs(phi / 2.0, 1e-12));
 }
 
-TEST_CASE("The edges of the domain are accepted and give finite angles", "[analysis][orientation]") {
+TEST_CASE("The edges of the domain are accepted and give finite angles", "[analysis]") {
   CHECK(std::isfinite(band_orientations(89.999999, 89.99999, 90.0).theta_V));  // asin argument near 1
   CHECK(std::isfinite(band_orientations(1e-9, -89.999999, -90.0).theta_V));
   CHECK_NOTHROW(band_orientations(30.0, std::nextafter(30.0, 0.0), 0.0));
-  CHECK_THAT(band_orientations(30.0, 4.9, 90.0).theta_R, WithinAbs(47.45, 1e-12));
-  CHECK_THAT(band_orientations(30.0, 4.9, -90.0).theta_R, WithinAbs(47.45, 1e-12));  // the same axis
+  CHECK_THAT(band_orientations(30.0, 4.9, 90.0).theta_R, within_abs(47.45, 1e-12));
+  CHECK_THAT(band_orientations(30.0, 4.9, -90.0).theta_R, within_abs(47.45, 1e-12));  // the same axis
 }
 
-TEST_CASE("Inputs outside the domain are an InputError naming the parameter and the reason",
-          "[analysis][orientation]") {
+TEST_CASE("Inputs outside the domain are an InputError naming the parameter and the reason", "[analysis]") {
   struct Bad {
     double phi, psi, beta;
     std::vector<std::string> fragments;
@@ -339,7 +337,7 @@ TEST_CASE("Inputs outside the domain are an InputError naming the parameter and 
   for (const auto& fragment : c.fragments) CHECK_THAT(message, Contains(fragment));
 }
 
-TEST_CASE("Each single formula checks the inputs it uses, under the names it is given", "[analysis][orientation]") {
+TEST_CASE("Each single formula checks the inputs it uses, under the names it is given", "[analysis]") {
   const OrientationInputNames names{.phi = "--phi", .psi = "--psi", .beta = "--beta"};
   CHECK_THROWS_WITH(mohr_coulomb_angle(95.0, 4.9, names), Contains("--phi: must be in (0, 90) degrees, got 95"));
   CHECK_THROWS_WITH(arthur_angle(30.0, 31.0, names), Contains("--psi: must be less than --phi = 30 degrees"));
@@ -349,27 +347,4 @@ TEST_CASE("Each single formula checks the inputs it uses, under the names it is 
   CHECK_THROWS_WITH(roscoe_angle(4.9, 100.0, names), Contains("--beta: must be in [-90, 90] degrees"));
   CHECK_THROWS_AS(validate_orientation_inputs(30.0, 4.9, 1e300), InputError);
   CHECK_NOTHROW(validate_orientation_inputs(30.0, 4.9, 44.0));
-}
-
-TEST_CASE("The first peak of a stress ratio curve ignores spikes and later, higher swings", "[analysis][peak]") {
-  // A rise to 0.6 at 1 mm, softening to 0.45, a one-row spike of 1.5 at 0.4 mm and a broad
-  // swing to 0.7 at 5 mm: the first peak is 0.6 at 1 mm.
-  std::vector<double> u, r;
-  for (int k = 0; k <= 630; ++k) {
-    const double x = 0.01 * k;
-    double v = x < 1.0 ? 0.6 * x : 0.45 + 0.15 * std::exp(-(x - 1.0) / 0.5);
-    if (k == 40) v = 1.5;
-    v += 0.25 * std::exp(-(x - 5.0) * (x - 5.0) / 0.05);
-    u.push_back(x);
-    r.push_back(v);
-  }
-  const auto p = interphase::analysis::first_peak(u, r, 0.1);
-  REQUIRE(p.found);
-  CHECK_THAT(p.displacement, Catch::Matchers::WithinAbs(1.0, 0.06));
-  CHECK_THAT(p.ratio, Catch::Matchers::WithinAbs(0.6, 0.02));
-  // A curve that only hardens: its largest value.
-  const std::vector<double> uh{0.0, 1.0, 2.0, 3.0}, rh{0.1, 0.3, 0.4, 0.5};
-  const auto h = interphase::analysis::first_peak(uh, rh, 0.5);
-  CHECK(h.displacement == 3.0);
-  CHECK_FALSE(interphase::analysis::first_peak({}, {}, 0.1).found);
 }
