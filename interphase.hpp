@@ -2,6 +2,7 @@
 #pragma once
 
 #include "core/analysis/band_orientation.hpp"
+#include "core/analysis/band_study.hpp"
 #include "core/analysis/shear_band.hpp"
 #include "core/analysis/stress_peak.hpp"
 #include "core/engine/aligned_vector.hpp"
@@ -15,8 +16,11 @@
 #include "core/engine/wall.hpp"
 #include "core/engine/world.hpp"
 #include "core/error.hpp"
+#include "core/io/csv_table.hpp"
 #include "core/io/grid_writer.hpp"
+#include "core/io/snapshot_data.hpp"
 #include "core/io/snapshot_reader.hpp"
+#include "core/io/text_file.hpp"
 #include "core/strain/strain.hpp"
 #include "core/version.hpp"
 #include "kernels/contact_model.hpp"

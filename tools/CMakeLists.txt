@@ -14,6 +14,7 @@ set(INTERPHASE_CLI_SOURCES
   cli/orient_command.cpp
   cli/strain_command.cpp
   cli/bands_command.cpp
+  cli/band_outputs.cpp
   cli/sweep_file.cpp
   cli/sweep_command.cpp
 )

@@ -1,8 +1,11 @@
 // The peak of a stress ratio curve as the paper reads it (Figure 3.4: the first maximum before
-// softening), robust to the stick-slip spikes a DEM series carries.
+// softening), robust to the stick-slip spikes a DEM series carries; and the onset of its
+// nonlinearity, where the paper sees localisation begin (section 3.4.1).
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
+#include <optional>
 #include <span>
 
 namespace interphase::analysis {
@@ -44,6 +47,48 @@ inline StressPeak first_peak(std::span<const double> displacement, std::span<con
     }
   }
   return peak;
+}
+
+/// The onset of nonlinearity of a stress ratio curve: the end of its stiff, nearly linear rise.
+/// The slope is fitted by least squares over windows of `window` (units of the displacement)
+/// that step by half a window, from where the ratio first reaches a tenth of its largest value
+/// (past the seating jump of the first rows); the onset is the start of the first window whose
+/// slope falls below `fraction` of the steepest slope before it. None if it never does.
+inline std::optional<double> onset_of_nonlinearity(std::span<const double> displacement, std::span<const double> ratio,
+                                                   double window, double fraction = 0.5) {
+  const std::size_t n = std::min(displacement.size(), ratio.size());
+  if (n < 2) return std::nullopt;
+  const auto slope = [&](double a, double b) -> std::optional<double> {
+    double su = 0.0, ss = 0.0;
+    std::size_t m = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (a <= displacement[i] && displacement[i] <= b) su += displacement[i], ss += ratio[i], ++m;
+    if (m < 2) return std::nullopt;
+    const double mu = su / static_cast<double>(m), ms = ss / static_cast<double>(m);
+    double num = 0.0, den = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (a <= displacement[i] && displacement[i] <= b) {
+        num += (displacement[i] - mu) * (ratio[i] - ms);
+        den += (displacement[i] - mu) * (displacement[i] - mu);
+      }
+    if (!(den > 0.0)) return std::nullopt;
+    return num / den;
+  };
+  const double top = *std::max_element(ratio.begin(), ratio.begin() + static_cast<std::ptrdiff_t>(n));
+  double a = 0.0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (ratio[i] >= 0.1 * top) {
+      a = displacement[i];
+      break;
+    }
+  double steepest = 0.0;
+  for (; a + window <= displacement[n - 1]; a += 0.5 * window) {
+    const auto k = slope(a, a + window);
+    if (!k) continue;
+    if (steepest > 0.0 && *k < fraction * steepest) return a;
+    steepest = std::max(steepest, *k);
+  }
+  return std::nullopt;
 }
 
 }  // namespace interphase::analysis

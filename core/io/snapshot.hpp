@@ -11,17 +11,9 @@
 
 #include "../engine/particle_store.hpp"
 #include "atomic_file.hpp"
+#include "snapshot_data.hpp"
 
 namespace interphase::io {
-
-/// One configuration, ordered by the particles' stable tags. SI units: m, rad, m/s, rad/s.
-struct Snapshot {
-  double time = 0.0;
-  std::int64_t step = 0;
-  std::vector<std::int64_t> id;
-  std::vector<double> x, y, radius, rotation, vx, vy, omega;
-  [[nodiscard]] std::size_t size() const noexcept { return id.size(); }
-};
 
 /// Overwrites `s` with the snapshot of a world's current state (rotation and spin are zero
 /// for a model without them), in the memory it holds already: a run that keeps its last good

@@ -7,24 +7,19 @@
 
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
-#include <initializer_list>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <string_view>
-#include <system_error>
 #include <unordered_map>
-#include <unordered_set>
 #include <vector>
 
-#include "../error.hpp"
+#include "csv_table.hpp"
 #include "snapshot.hpp"
+#include "text_file.hpp"
 
 namespace interphase::io {
 
@@ -47,153 +42,6 @@ struct LammpsOptions {
 
 namespace detail {
 
-[[nodiscard]] inline std::string quoted(std::string_view s) {
-  std::string out;  // appended, not "\"" + s + "\"": GCC 12 misreports that as overlapping (-Wrestrict)
-  out.reserve(s.size() + 2);
-  out += '"';
-  out += s;
-  out += '"';
-  return out;
-}
-
-[[noreturn]] inline void fail(const std::string& file, std::size_t line, std::string_view column,
-                              std::string_view reason) {
-  std::string msg = file;
-  if (line > 0) msg += ":" + std::to_string(line);
-  msg += ": ";
-  if (!column.empty()) msg += "column " + std::string(column) + ": ";
-  msg += reason;
-  throw InputError(msg);
-}
-
-[[nodiscard]] inline std::string_view trim(std::string_view s) noexcept {
-  const auto space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
-  while (!s.empty() && space(s.front())) s.remove_prefix(1);
-  while (!s.empty() && space(s.back())) s.remove_suffix(1);
-  return s;
-}
-
-/// Lines of a text with their 1-based numbers; a UTF-8 byte order mark and CR of CRLF dropped.
-class Lines {
- public:
-  explicit Lines(std::string_view text) : text_(text), pos_(text.starts_with("\xEF\xBB\xBF") ? 3 : 0) {}
-  bool next(std::string_view& line) {
-    if (pos_ >= text_.size()) return false;
-    std::size_t end = text_.find('\n', pos_);
-    if (end == std::string_view::npos) end = text_.size();
-    line = text_.substr(pos_, end - pos_);
-    if (line.ends_with('\r')) line.remove_suffix(1);
-    pos_ = end + 1;
-    ++number_;
-    return true;
-  }
-  /// The next line that is not blank.
-  bool next_nonblank(std::string_view& line) {
-    while (next(line))
-      if (!trim(line).empty()) return true;
-    return false;
-  }
-  [[nodiscard]] std::size_t number() const noexcept { return number_; }
-
- private:
-  std::string_view text_;
-  std::size_t pos_;
-  std::size_t number_ = 0;
-};
-
-/// Splits at commas (trimming each field) or, for separator ' ', at runs of blanks.
-inline void split(std::string_view line, char separator, std::vector<std::string_view>& out) {
-  out.clear();
-  if (separator != ' ') {
-    for (std::size_t start = 0;;) {
-      const std::size_t at = line.find(separator, start);
-      out.push_back(trim(line.substr(start, at == std::string_view::npos ? std::string_view::npos : at - start)));
-      if (at == std::string_view::npos) return;
-      start = at + 1;
-    }
-  }
-  std::size_t k = 0;
-  while (k < line.size()) {
-    while (k < line.size() && (line[k] == ' ' || line[k] == '\t')) ++k;
-    const std::size_t start = k;
-    while (k < line.size() && line[k] != ' ' && line[k] != '\t') ++k;
-    if (k > start) out.push_back(line.substr(start, k - start));
-  }
-}
-
-[[nodiscard]] inline std::string_view without_plus(std::string_view s) noexcept {
-  if (s.size() > 1 && s[0] == '+' && s[1] != '-') s.remove_prefix(1);
-  return s;
-}
-[[nodiscard]] inline bool parse(std::string_view s, double& v) noexcept {
-  s = without_plus(s);
-  if (s.empty()) return false;
-  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec == std::errc::result_out_of_range && p == s.data() + s.size()) {
-    v = HUGE_VAL;  // reported as not finite
-    return true;
-  }
-  return ec == std::errc() && p == s.data() + s.size();
-}
-[[nodiscard]] inline bool parse(std::string_view s, std::int64_t& v) noexcept {
-  s = without_plus(s);
-  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  return !s.empty() && ec == std::errc() && p == s.data() + s.size();
-}
-
-/// The fields of one particle row and where they came from; reads named columns with checks.
-struct Row {
-  const std::string& file;
-  std::size_t line;
-  const std::vector<std::string_view>& fields;
-
-  [[nodiscard]] double number(std::size_t field, std::string_view column) const {
-    double v = 0.0;
-    const std::string_view s = fields[field];
-    if (!parse(s, v)) fail(file, line, column, "not a number: " + quoted(s));
-    if (!std::isfinite(v)) fail(file, line, column, "must be finite, got " + std::string(s));
-    return v;
-  }
-  [[nodiscard]] std::int64_t integer(std::size_t field, std::string_view column) const {
-    std::int64_t v = 0;
-    if (!parse(fields[field], v)) fail(file, line, column, "expected an integer, got " + quoted(fields[field]));
-    return v;
-  }
-  [[nodiscard]] double positive(std::size_t field, std::string_view column) const {
-    const double v = number(field, column);
-    if (!(v > 0.0)) fail(file, line, column, "must be positive, got " + std::string(fields[field]));
-    return v;
-  }
-};
-
-/// Where each named column is among a header's fields. A name given twice is an error only
-/// when that column is used.
-class Columns {
- public:
-  Columns(const std::vector<std::string_view>& names, const std::string& file, std::size_t line)
-      : file_(file), line_(line) {
-    for (std::size_t f = 0; f < names.size(); ++f) {
-      if (!at_.emplace(std::string(names[f]), f).second) twice_.emplace(names[f]);
-      if (!list_.empty()) list_ += ' ';
-      list_ += names[f];
-    }
-  }
-  [[nodiscard]] std::optional<std::size_t> find(std::string_view name) const {
-    const auto it = at_.find(std::string(name));
-    if (it == at_.end()) return std::nullopt;
-    if (twice_.contains(std::string(name))) fail(file_, line_, name, "named twice in the header");
-    return it->second;
-  }
-  [[nodiscard]] const std::string& list() const noexcept { return list_; }
-
- private:
-  std::string file_;
-  std::size_t line_;
-  std::unordered_map<std::string, std::size_t> at_;
-  std::unordered_set<std::string> twice_;
-  std::string list_;
-};
-
 /// Appends one particle; `rotation` absent means zero, absent velocities are zero.
 struct ParticleFields {
   std::size_t id, x, y, radius;
@@ -202,7 +50,7 @@ struct ParticleFields {
   double radius_scale = 1.0;  ///< 0.5 for a diameter column
 };
 
-inline void append_particle(SnapshotFile& out, const Row& row, const ParticleFields& c) {
+inline void append_particle(SnapshotFile& out, const FieldRow& row, const ParticleFields& c) {
   Snapshot& s = out.snapshot;
   s.id.push_back(row.integer(c.id, "id"));
   s.x.push_back(row.number(c.x, c.x_name));
@@ -222,22 +70,10 @@ inline void check_unique_ids(const SnapshotFile& s) {
   for (std::size_t k = 0; k < s.snapshot.size(); ++k) {
     const auto [it, fresh] = first.emplace(s.snapshot.id[k], k);
     if (!fresh)
-      fail(s.file, s.line[k], "id",
-           "duplicate id " + std::to_string(s.snapshot.id[k]) + " (first on line " +
-               std::to_string(s.line[it->second]) + ")");
+      throw input_error(s.file, s.line[k], "id",
+                        "duplicate id " + std::to_string(s.snapshot.id[k]) + " (first on line " +
+                            std::to_string(s.line[it->second]) + ")");
   }
-}
-
-[[nodiscard]] inline std::string read_text(const std::filesystem::path& path) {
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (!std::filesystem::exists(status)) fail(path.string(), 0, "", "cannot read the snapshot: no such file");
-  if (std::filesystem::is_directory(status)) fail(path.string(), 0, "", "cannot read the snapshot: is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(path.string(), 0, "", "cannot read the snapshot: permission denied or unreadable");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 }  // namespace detail
@@ -249,37 +85,24 @@ inline void check_unique_ids(const SnapshotFile& s) {
   SnapshotFile out;
   out.file = std::move(file);
   out.format = "csv";
-  detail::Lines lines(text);
-  std::string_view line;
-  if (!lines.next_nonblank(line))
-    detail::fail(out.file, std::max<std::size_t>(lines.number(), 1), "",
-                 "no header row; the first line must name the columns, at least id,x,y,radius,rotation");
-  std::vector<std::string_view> fields;
-  detail::split(line, ',', fields);
-  const detail::Columns columns(fields, out.file, lines.number());
-  const std::size_t width = fields.size();
+  CsvReader csv(text, out.file);
+  if (!csv.read_header())
+    throw input_error(out.file, std::max<std::size_t>(csv.line(), 1), "",
+                      "no header row; the first line must name the columns, at least id,x,y,radius,rotation");
+  const CsvHeader& columns = csv.header();
   detail::ParticleFields c{};
   std::array<std::size_t*, 4> required{&c.id, &c.x, &c.y, &c.radius};
   constexpr std::array<std::string_view, 5> names{"id", "x", "y", "radius", "rotation"};
   for (std::size_t k = 0; k < names.size(); ++k) {
     const auto f = columns.find(names[k]);
-    if (!f)
-      detail::fail(out.file, lines.number(), names[k],
-                   "missing from the header (required columns: id,x,y,radius,rotation)");
+    if (!f) throw columns.missing(names[k], " (required columns: id,x,y,radius,rotation)");
     if (k < required.size())
       *required[k] = *f;
     else
       c.rotation = f;
   }
   c.vx = columns.find("vx"), c.vy = columns.find("vy"), c.omega = columns.find("omega");
-  while (lines.next_nonblank(line)) {
-    detail::split(line, ',', fields);
-    if (fields.size() != width)
-      detail::fail(
-          out.file, lines.number(), "",
-          "expected " + std::to_string(width) + " fields as in the header, got " + std::to_string(fields.size()));
-    detail::append_particle(out, {out.file, lines.number(), fields}, c);
-  }
+  while (csv.next_row()) detail::append_particle(out, csv.row(), c);
   detail::check_unique_ids(out);
   return out;
 }
@@ -296,43 +119,43 @@ inline void check_unique_ids(const SnapshotFile& s) {
   SnapshotFile out;
   out.file = std::move(file);
   out.format = "lammps";
-  detail::Lines lines(text);
+  Lines lines(text);
   std::string_view line;
   std::vector<std::string_view> fields;
   const auto expect_value_line = [&](std::string_view item) {
     if (!lines.next_nonblank(line))
-      detail::fail(out.file, lines.number(), "", "end of file after ITEM: " + std::string(item));
-    return detail::trim(line);
+      throw input_error(out.file, lines.number(), "", "end of file after ITEM: " + std::string(item));
+    return trim(line);
   };
   const auto integer_after = [&](std::string_view item, std::int64_t& v) {
     const std::string_view s = expect_value_line(item);
-    if (!detail::parse(s, v))
-      detail::fail(out.file, lines.number(), "",
-                   "ITEM: " + std::string(item) + ": expected an integer, got " + detail::quoted(s));
+    if (!parse_integer(s, v))
+      throw input_error(out.file, lines.number(), "",
+                        "ITEM: " + std::string(item) + ": expected an integer, got " + quoted(s));
   };
   bool found = false;
   std::vector<std::int64_t> seen_steps;
   while (lines.next_nonblank(line)) {
-    const std::string_view item = detail::trim(line);
+    const std::string_view item = trim(line);
     if (!item.starts_with("ITEM:"))
-      detail::fail(out.file, lines.number(), "",
-                   "expected an ITEM: line (ITEM: TIMESTEP begins a frame), got " + detail::quoted(item));
-    const std::string_view what = detail::trim(item.substr(5));
+      throw input_error(out.file, lines.number(), "",
+                        "expected an ITEM: line (ITEM: TIMESTEP begins a frame), got " + quoted(item));
+    const std::string_view what = trim(item.substr(5));
     if (what == "UNITS") {
       (void)expect_value_line(what);
       continue;
     }
     if (what == "TIME") {
       const std::string_view s = expect_value_line(what);
-      if (!detail::parse(s, out.snapshot.time) || !std::isfinite(out.snapshot.time))
-        detail::fail(out.file, lines.number(), "", "ITEM: TIME: expected a finite number, got " + detail::quoted(s));
+      if (!parse_number(s, out.snapshot.time) || !std::isfinite(out.snapshot.time))
+        throw input_error(out.file, lines.number(), "", "ITEM: TIME: expected a finite number, got " + quoted(s));
       continue;
     }
     if (what != "TIMESTEP")
-      detail::fail(out.file, lines.number(), "", "expected ITEM: TIMESTEP, got " + detail::quoted(item));
+      throw input_error(out.file, lines.number(), "", "expected ITEM: TIMESTEP, got " + quoted(item));
     if (found) {
       if (!options.timestep)
-        detail::fail(
+        throw input_error(
             out.file, lines.number(), "",
             "a second frame begins here; a snapshot file must hold one frame (split the dump, or choose a timestep)");
       break;
@@ -341,30 +164,30 @@ inline void check_unique_ids(const SnapshotFile& s) {
     integer_after("TIMESTEP", step);
     seen_steps.push_back(step);
     const auto header = [&](std::string_view name) {
-      if (!lines.next_nonblank(line) || !detail::trim(line).starts_with("ITEM: " + std::string(name)))
-        detail::fail(out.file, lines.number(), "", "expected ITEM: " + std::string(name));
-      return detail::trim(line);
+      if (!lines.next_nonblank(line) || !trim(line).starts_with("ITEM: " + std::string(name)))
+        throw input_error(out.file, lines.number(), "", "expected ITEM: " + std::string(name));
+      return trim(line);
     };
     header("NUMBER OF ATOMS");
     integer_after("NUMBER OF ATOMS", atoms);
     if (atoms < 0)
-      detail::fail(out.file, lines.number(), "",
-                   "ITEM: NUMBER OF ATOMS: must not be negative, got " + std::to_string(atoms));
+      throw input_error(out.file, lines.number(), "",
+                        "ITEM: NUMBER OF ATOMS: must not be negative, got " + std::to_string(atoms));
     const bool triclinic = header("BOX BOUNDS").find("xy") != std::string_view::npos;
     std::array<std::array<double, 2>, 3> box{};
     for (auto& axis : box) {
-      detail::split(expect_value_line("BOX BOUNDS"), ' ', fields);
+      split(expect_value_line("BOX BOUNDS"), ' ', fields);
       if (fields.size() != (triclinic ? 3u : 2u))
-        detail::fail(out.file, lines.number(), "",
-                     "ITEM: BOX BOUNDS: expected " + std::string(triclinic ? "3" : "2") + " numbers, got " +
-                         std::to_string(fields.size()));
-      const detail::Row row{out.file, lines.number(), fields};
+        throw input_error(out.file, lines.number(), "",
+                          "ITEM: BOX BOUNDS: expected " + std::string(triclinic ? "3" : "2") + " numbers, got " +
+                              std::to_string(fields.size()));
+      const FieldRow row{out.file, lines.number(), fields};
       axis = {row.number(0, "box lo"), row.number(1, "box hi")};
     }
     const std::string atoms_line(header("ATOMS"));
     const std::size_t atoms_line_no = lines.number();
-    detail::split(std::string_view(atoms_line).substr(std::string_view("ITEM: ATOMS").size()), ' ', fields);
-    const detail::Columns columns(fields, out.file, atoms_line_no);
+    split(std::string_view(atoms_line).substr(std::string_view("ITEM: ATOMS").size()), ' ', fields);
+    const CsvHeader columns(fields, out.file, atoms_line_no);
     const std::size_t width = fields.size();
     const bool wanted = !options.timestep || *options.timestep == step;
     if (!wanted) {
@@ -375,8 +198,8 @@ inline void check_unique_ids(const SnapshotFile& s) {
     found = true;
     out.snapshot.step = step;
     const auto missing = [&](std::string_view column, const std::string& hint) {
-      detail::fail(out.file, atoms_line_no, column,
-                   "missing from ITEM: ATOMS (columns: " + columns.list() + ")" + hint);
+      throw input_error(out.file, atoms_line_no, column,
+                        "missing from ITEM: ATOMS (columns: " + columns.list(' ') + ")" + hint);
     };
     detail::ParticleFields c{};
     const auto id = columns.find("id");
@@ -397,8 +220,8 @@ inline void check_unique_ids(const SnapshotFile& s) {
     c.x_name = position->x, c.y_name = position->y;
     const bool scaled = position->scaled;
     if (scaled && triclinic)
-      detail::fail(out.file, atoms_line_no, c.x_name,
-                   "scaled positions in a triclinic box are not supported; dump x y");
+      throw input_error(out.file, atoms_line_no, c.x_name,
+                        "scaled positions in a triclinic box are not supported; dump x y");
     if (const auto r = columns.find("radius")) {
       c.radius = *r;
     } else if (const auto d = columns.find("diameter")) {
@@ -417,14 +240,14 @@ inline void check_unique_ids(const SnapshotFile& s) {
     c.vx = columns.find("vx"), c.vy = columns.find("vy"), c.omega = columns.find("omegaz");
     for (std::int64_t a = 0; a < atoms; ++a) {
       if (!lines.next_nonblank(line))
-        detail::fail(out.file, lines.number(), "",
-                     "end of file after " + std::to_string(a) + " of the " + std::to_string(atoms) +
-                         " atoms of ITEM: NUMBER OF ATOMS");
-      detail::split(line, ' ', fields);
+        throw input_error(out.file, lines.number(), "",
+                          "end of file after " + std::to_string(a) + " of the " + std::to_string(atoms) +
+                              " atoms of ITEM: NUMBER OF ATOMS");
+      split(line, ' ', fields);
       if (fields.size() != width)
-        detail::fail(out.file, lines.number(), "",
-                     "expected " + std::to_string(width) + " fields as in ITEM: ATOMS (line " +
-                         std::to_string(atoms_line_no) + "), got " + std::to_string(fields.size()));
+        throw input_error(out.file, lines.number(), "",
+                          "expected " + std::to_string(width) + " fields as in ITEM: ATOMS (line " +
+                              std::to_string(atoms_line_no) + "), got " + std::to_string(fields.size()));
       detail::append_particle(out, {out.file, lines.number(), fields}, c);
     }
     if (scaled) {
@@ -434,14 +257,15 @@ inline void check_unique_ids(const SnapshotFile& s) {
   }
   if (!found) {
     if (seen_steps.empty())
-      detail::fail(out.file, std::max<std::size_t>(lines.number(), 1), "", "no frame (ITEM: TIMESTEP) in the file");
+      throw input_error(out.file, std::max<std::size_t>(lines.number(), 1), "",
+                        "no frame (ITEM: TIMESTEP) in the file");
     std::string list;
     for (const auto s : seen_steps) {
       if (!list.empty()) list += ", ";
       list += std::to_string(s);
     }
-    detail::fail(out.file, 0, "",
-                 "no frame with timestep " + std::to_string(*options.timestep) + " (timesteps: " + list + ")");
+    throw input_error(out.file, 0, "",
+                      "no frame with timestep " + std::to_string(*options.timestep) + " (timesteps: " + list + ")");
   }
   detail::check_unique_ids(out);
   return out;
@@ -450,10 +274,10 @@ inline void check_unique_ids(const SnapshotFile& s) {
 /// Reads a snapshot file, a LAMMPS dump if its first non-blank line begins with "ITEM:",
 /// else a snapshot CSV. Throws InputError naming the file, line and column for bad input.
 [[nodiscard]] inline SnapshotFile read_snapshot(const std::filesystem::path& path, const LammpsOptions& options = {}) {
-  const std::string text = detail::read_text(path);
-  detail::Lines lines(text);
+  const std::string text = read_text_file(path, "snapshot");
+  Lines lines(text);
   std::string_view first;
-  const bool lammps = lines.next_nonblank(first) && detail::trim(first).starts_with("ITEM:");
+  const bool lammps = lines.next_nonblank(first) && trim(first).starts_with("ITEM:");
   return lammps ? parse_lammps_dump(text, path.string(), options) : parse_snapshot_csv(text, path.string());
 }
 
@@ -471,8 +295,8 @@ inline void check_unique_ids(const SnapshotFile& s) {
   for (std::size_t k = 0; k < ref.snapshot.size(); ++k) {
     const auto it = where.find(ref.snapshot.id[k]);
     if (it == where.end())
-      detail::fail(ref.file, ref.line[k], "id",
-                   "particle " + std::to_string(ref.snapshot.id[k]) + " is missing from " + cur.file);
+      throw input_error(ref.file, ref.line[k], "id",
+                        "particle " + std::to_string(ref.snapshot.id[k]) + " is missing from " + cur.file);
     const std::size_t j = it->second;
     out.id.push_back(c.id[j]);
     out.x.push_back(c.x[j]);

@@ -23,7 +23,8 @@ struct BandsArgs {
 CLI::App* add_bands_command(CLI::App& app, BandsArgs& args);
 
 /// Reads RUNDIR (summary.json, columns.csv, snapshots/start.csv and shear-*mm.csv, and
-/// surface.csv when there is one), computes every measure, then writes, each file whole or
+/// surface.csv when there is one) into the record of core/analysis/band_study.hpp, runs the
+/// study (band_study), then writes (band_outputs.hpp), each file whole or
 /// not at all: RUNDIR/bands.json, RUNDIR/orientations.csv, RUNDIR/orientations.md, the strain
 /// grids RUNDIR/strain/{nearest,osullivan}-U.UUmm.csv (.vti beside each; Green strain from
 /// start.csv; "final" for final.csv) and increment-A-Bmm.csv (the small-strain increment the

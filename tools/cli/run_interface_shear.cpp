@@ -3,6 +3,7 @@
 // not at all), checkpoints to resume from, and the figures.
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -15,16 +16,19 @@
 #include <stdexcept>
 #include <string>
 
-#include "bands_command.hpp"
+#include "band_outputs.hpp"
 #include "figures.hpp"
+#include "interphase/core/analysis/band_study.hpp"
 #include "interphase/core/analysis/stress_peak.hpp"
 #include "interphase/core/engine/state_archive.hpp"
 #include "interphase/core/error.hpp"
 #include "interphase/core/io/atomic_file.hpp"
 #include "interphase/core/io/snapshot.hpp"
+#include "interphase/core/io/snapshot_reader.hpp"
 #include "interphase/core/scene/interface_shear.hpp"
 #include "interphase/core/scene/run_monitor.hpp"
 #include "interphase/core/version.hpp"
+#include "json_file.hpp"
 #include "progress.hpp"
 #include "run_layout.hpp"
 #include "run_scene.hpp"
@@ -235,9 +239,10 @@ class ShearRun {
             });
           },
           [&](double u) {
-            const io::Snapshot snap = io::snapshot_of(world);
+            io::Snapshot snap = io::snapshot_of(world);
             io::write_snapshot_csv(out_ / "snapshots" / snapshot_file_name(1e3 * u), snap);
             append_columns(record_.columns, u, test.columns(), record_.initial, snap);
+            taken_.emplace_back(1e3 * u, std::move(snap));
           },
           [&] {
             monitor_stiffness();
@@ -270,7 +275,8 @@ class ShearRun {
                 << out_.string() << "\n";
       return interrupt.requested() ? exit_interrupted : 0;
     }
-    io::write_snapshot_csv(out_ / "snapshots" / "final.csv", io::snapshot_of(world));
+    final_ = io::snapshot_of(world);
+    io::write_snapshot_csv(out_ / "snapshots" / "final.csv", *final_);
     record_.shear_seconds += seconds(clock::now() - shear_start);
     record_.seconds += seconds(clock::now() - session_start_);
     write_summary();
@@ -308,20 +314,87 @@ class ShearRun {
     return InstabilityError(m.str());
   }
 
-  /// `interphase bands` on the finished run: strain grids of both methods at every snapshot,
-  /// the band measures and orientations, and shear_band_thickness_d50 in summary.json. A run
-  /// too short for them (no snapshot past the peak, say) keeps its data and says why.
+  /// The shear band study of the finished run (core/analysis/band_study.hpp), as `interphase
+  /// bands` makes it but from what the run holds: strain grids of both methods at every
+  /// snapshot, the band measures and orientations, and shear_band_thickness_d50 in
+  /// summary.json. A run too short for them (no snapshot past the peak, say) keeps its data and
+  /// says why.
   void analyse_bands() {
-    BandsArgs args;
-    args.run_dir = out_.string();
-    args.no_plots = !options_.figures;
     std::ostringstream report;
     try {
-      run_bands(args, report);
+      const analysis::InterfaceShearRecord record = band_record();
+      const analysis::BandStudy study = analysis::band_study(record);
+      write_band_study(out_, study, summary_, report);
+      if (options_.figures) run_plot_script("bands.py", out_, report);
       std::cout << report.str();
     } catch (const InputError& e) {
       std::cerr << "interphase: warning: shear band measures not computed: " << e.what() << "\n";
     }
+  }
+
+  /// The study's record: the geometry of the spec and the surface, the peaks of summary.json,
+  /// the rows of columns.csv and the snapshots, each as its file gives it (the CSV files hold
+  /// the shortest text that reads back to each double, so the values are the ones in memory).
+  /// A resumed run reads the snapshots of its earlier sessions back from their files. Checked
+  /// as `interphase bands` checks a run directory, with the same messages.
+  analysis::InterfaceShearRecord band_record() const {
+    namespace an = analysis;
+    const fs::path snaps = out_ / "snapshots", summary = out_ / "summary.json";
+    an::InterfaceShearRecord r;
+    r.frame.d50 = spec_.d50();
+    r.frame.rough_x0 = spec_.dead_zone;
+    r.frame.rough_x1 = spec_.length - spec_.dead_zone;
+    r.frame.box_height = spec_.height;
+    r.frame.surface_top = json_number(summary_, summary, "surface_top_m");
+    const scene::Profile& surface = test_->surface();
+    for (std::size_t k = 0; k < surface.size(); ++k) r.surface.push_back({surface.x[k], surface.y[k]});
+    // A peak the summary holds as null (none found; JSON has no NaN) is no peak.
+    if (const nlohmann::ordered_json* first = find_key(summary_, "first_peak_stress_ratio");
+        first && first->is_number() && std::isfinite(first->get<double>()))
+      r.first_peak =
+          an::PeakAt{first->get<double>(), json_number(summary_, summary, "shear_displacement_at_first_peak_mm")};
+    r.largest_peak = an::PeakAt{json_number(summary_, summary, "peak_stress_ratio"),
+                                json_number(summary_, summary, "shear_displacement_at_peak_mm")};
+    r.columns = column_rows(record_.columns, out_ / "columns.csv");
+
+    // start.csv as read back, its particles on the lines after the header.
+    io::SnapshotFile start{record_.initial, (snaps / "start.csv").string(), {}, "csv"};
+    for (std::size_t k = 0; k < start.snapshot.size(); ++k) start.line.push_back(k + 2);
+    // One snapshot per label, the last taken under it, as in the directory.
+    std::vector<std::pair<std::string, io::SnapshotFile>> by_label;
+    const auto add = [&](double u_mm, io::SnapshotFile file) {
+      const std::string label = mm_label(u_mm);
+      const auto same = std::find_if(by_label.begin(), by_label.end(), [&](const auto& s) { return s.first == label; });
+      if (same != by_label.end())
+        same->second = std::move(file);
+      else
+        by_label.emplace_back(label, std::move(file));
+    };
+    for (const auto& [u_mm, snap] : taken_) add(u_mm, {snap, (snaps / snapshot_file_name(u_mm)).string(), {}, "csv"});
+    std::vector<double> listed;
+    for (const double u : spec_.snapshot_displacements) listed.push_back(1e3 * u);
+    if (resumed_)
+      for (const double u_mm : listed) {
+        const fs::path file = snaps / snapshot_file_name(u_mm);
+        const bool held =
+            std::any_of(by_label.begin(), by_label.end(), [&](const auto& s) { return s.first == mm_label(u_mm); });
+        if (!held && fs::exists(file)) add(u_mm, io::read_snapshot(file));
+      }
+    std::vector<double> taken;
+    for (const auto& [label, file] : by_label)
+      if (const auto u = mm_of_label(label)) {
+        r.snapshots.push_back({*u, label, io::aligned_to(start, file)});
+        taken.push_back(*u);
+      }
+    check_snapshots(snaps, listed, taken);
+    std::sort(r.snapshots.begin(), r.snapshots.end(),
+              [](const an::ShearSnapshot& a, const an::ShearSnapshot& b) { return a.u_mm < b.u_mm; });
+    check_column(out_ / "columns.csv", r.columns, an::BandStudyOptions{}.column);
+    if (final_)
+      r.final = an::ShearSnapshot{std::numeric_limits<double>::quiet_NaN(), "final",
+                                  io::aligned_to(start, {*final_, (snaps / "final.csv").string(), {}, "csv"})};
+    r.start = record_.initial;
+    return r;
   }
 
   void write_series() const {
@@ -402,6 +475,9 @@ class ShearRun {
       j["first_peak_stress_ratio"] = first.found ? nlohmann::json(first.ratio) : nlohmann::json(nullptr);
       j["shear_displacement_at_first_peak_mm"] =
           first.found ? nlohmann::json(1e3 * first.displacement) : nlohmann::json(nullptr);
+      // Where the stiff rise ends: the paper sees localisation begin there (section 3.4.1).
+      const auto onset = analysis::onset_of_nonlinearity(u, r, 0.2e-3);
+      j["onset_of_nonlinearity_mm"] = onset ? nlohmann::json(1e3 * *onset) : nlohmann::json(nullptr);
     }
     j["residual_stress_ratio"] = residual;
     j["max_dilation_mm"] = 1e3 * record_.max_dilation;
@@ -430,6 +506,7 @@ class ShearRun {
                         {"converged", prep.converged}};
     j["roughness"] = {{"rt_d50", rough.rt / d50}, {"r_max_d50", rough.r_max_l / d50}, {"rn", rough.rn}};
     io::write_file_atomically(out_ / "summary.json", j.dump(2) + "\n");
+    summary_ = std::move(j);  // the band study adds its thickness
   }
 
   fs::path source_;
@@ -440,6 +517,9 @@ class ShearRun {
   ShearRecord record_;
   bool resumed_ = false;
   std::optional<scene::RunMonitor<World<Model, Precision>>> monitor_;
+  std::vector<std::pair<double, io::Snapshot>> taken_;  ///< (mm, state) of this session's shear snapshots
+  std::optional<io::Snapshot> final_;                   ///< the end of the shear
+  nlohmann::ordered_json summary_;                      ///< summary.json as written
   clock::time_point session_start_ = clock::now();
   RunStatusFile status_{options_.status_file};
 };

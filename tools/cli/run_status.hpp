@@ -9,12 +9,12 @@
 
 #include <chrono>
 #include <filesystem>
-#include <fstream>
 #include <optional>
 #include <string>
 #include <utility>
 
 #include "interphase/core/io/atomic_file.hpp"
+#include "json_file.hpp"
 
 namespace interphase::cli {
 
@@ -46,10 +46,8 @@ class RunStatusFile {
 
 /// The status a run last wrote to `file`, or nullopt if there is none (yet) or it is unreadable.
 inline std::optional<RunStatus> read_run_status(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) return std::nullopt;
-  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) return std::nullopt;
+  const nlohmann::json j = try_read_json_file<nlohmann::json>(file);
+  if (!j.is_object()) return std::nullopt;
   RunStatus s;
   s.stage = j.value("stage", "");
   s.shear_mm = j.value("shear_mm", 0.0);

@@ -27,6 +27,8 @@
 #include <utility>
 
 #include "interphase/core/error.hpp"
+#include "interphase/core/io/csv_table.hpp"
+#include "interphase/core/io/text_file.hpp"
 #include "interphase/core/version.hpp"
 #include "toml_schema.hpp"
 
@@ -171,124 +173,43 @@ void read_inline_particles(const Table& top, SceneSpec& spec) {
 
 // ---- [particles_file] -------------------------------------------------------------------------
 
-[[noreturn]] void csv_fail(const std::string& file, std::size_t line, std::string_view column,
-                           std::string_view reason) {
-  std::string msg = file + ":" + std::to_string(line) + ": ";
-  if (!column.empty()) msg += "column " + std::string(column) + ": ";
-  msg += reason;
-  throw InputError(msg);
-}
-
-bool parse_double(std::string_view s, double& v) {
-  if (s.size() > 1 && s[0] == '+' && s[1] != '-') s.remove_prefix(1);
-  if (s.empty()) return false;
-  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec == std::errc::result_out_of_range && p == s.data() + s.size()) {
-    v = (s[0] == '-') ? -inf : inf;  // reported as not finite
-    return true;
-  }
-  return ec == std::errc() && p == s.data() + s.size();
-}
-
-bool parse_int(std::string_view s, std::int64_t& v) {
-  if (s.size() > 1 && s[0] == '+' && s[1] != '-') s.remove_prefix(1);
-  if (s.empty()) return false;
-  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  return ec == std::errc() && p == s.data() + s.size();
-}
-
-void read_particles_csv(const fs::path& csv, const std::vector<scene::MaterialSpec>& materials,
+void read_particles_csv(const fs::path& csv_path, const std::vector<scene::MaterialSpec>& materials,
                         std::vector<scene::ParticleSpec>& out, const std::string& text) {
   enum Col : std::size_t { id, x, y, radius, material, vx, vy, omega, ncols };
   static constexpr std::array<std::string_view, ncols> names{"id", "x", "y", "radius", "material", "vx", "vy", "omega"};
   constexpr std::size_t nrequired = 5;
-  const std::string file = csv.string();
+  const std::string file = csv_path.string();
 
-  std::size_t pos = text.starts_with("\xEF\xBB\xBF") ? 3 : 0;  // a UTF-8 byte order mark
-  std::size_t line_no = 0;
-  auto next_line = [&](std::string_view& line) {
-    if (pos >= text.size()) return false;
-    std::size_t end = text.find('\n', pos);
-    if (end == std::string::npos) end = text.size();
-    line = std::string_view(text).substr(pos, end - pos);
-    pos = end + 1;
-    ++line_no;
-    return true;
-  };
-  // Splits `line` at commas into `fields` (trimmed); returns the number of fields, counting
-  // past fields.size() without storing.
-  auto split = [](std::string_view line, std::vector<std::string_view>& fields) {
-    std::size_t n = 0, start = 0;
-    while (true) {
-      const std::size_t comma = line.find(',', start);
-      const std::size_t end = comma == std::string_view::npos ? line.size() : comma;
-      if (n < fields.size()) fields[n] = trim(line.substr(start, end - start));
-      ++n;
-      if (comma == std::string_view::npos) return n;
-      start = comma + 1;
-    }
-  };
+  io::CsvReader csv(text, file);
+  if (!csv.read_header()) {
+    throw io::input_error(file, std::max<std::size_t>(csv.line(), 1), "",
+                          "no header row; the first line must name the columns: id,x,y,radius,material and "
+                          "optionally vx,vy,omega");
+  }
+  const io::CsvHeader& header = csv.header();
+  header.allow_only(names, [](std::string_view name) {
+    return "unknown column" + suggest(name, names) + " (known columns: " + join(names, ",") + ")";
+  });
+  std::array<std::optional<std::size_t>, ncols> field_of;
+  for (std::size_t col = 0; col < ncols; ++col) field_of[col] = header.first(names[col]);
+  for (std::size_t col = 0; col < nrequired; ++col)
+    if (!field_of[col]) throw header.missing(names[col], " (required columns: id,x,y,radius,material)");
 
-  std::string_view line;
-  bool have_header = false;
-  while (!have_header && next_line(line)) have_header = !trim(line).empty();
-  if (!have_header) {
-    csv_fail(file, std::max<std::size_t>(line_no, 1), "",
-             "no header row; the first line must name the columns: id,x,y,radius,material and "
-             "optionally vx,vy,omega");
-  }
-  std::vector<std::string_view> header(std::count(line.begin(), line.end(), ',') + 1);
-  split(line, header);
-  std::array<std::size_t, ncols> field_of;
-  field_of.fill(SIZE_MAX);
-  for (std::size_t f = 0; f < header.size(); ++f) {
-    const auto it = std::find(names.begin(), names.end(), header[f]);
-    if (it == names.end()) {
-      csv_fail(file, line_no, header[f].empty() ? std::string_view("(empty name)") : header[f],
-               "unknown column" + suggest(header[f], names) + " (known columns: " + join(names, ",") + ")");
-    }
-    const auto col = static_cast<std::size_t>(it - names.begin());
-    if (field_of[col] != SIZE_MAX) csv_fail(file, line_no, header[f], "named twice in the header");
-    field_of[col] = f;
-  }
-  for (std::size_t col = 0; col < nrequired; ++col) {
-    if (field_of[col] == SIZE_MAX) {
-      csv_fail(file, line_no, names[col], "missing from the header (required columns: id,x,y,radius,material)");
-    }
-  }
-
-  std::vector<std::string_view> fields(header.size());
   std::vector<std::int64_t> ids;
   std::vector<std::size_t> lines;
   std::size_t last_material = 0;
-  auto number = [&](Col col, double fallback) {
-    if (field_of[col] == SIZE_MAX) return fallback;
-    const std::string_view s = fields[field_of[col]];
-    double v = 0.0;
-    if (!parse_double(s, v)) csv_fail(file, line_no, names[col], "not a number: " + quote(s));
-    if (!std::isfinite(v)) csv_fail(file, line_no, names[col], "must be finite, got " + std::string(s));
-    return v;
-  };
-  while (next_line(line)) {
-    if (trim(line).empty()) continue;
-    const std::size_t n = split(line, fields);
-    if (n != fields.size()) {
-      csv_fail(file, line_no, "",
-               "expected " + std::to_string(fields.size()) + " fields as in the header, got " + std::to_string(n));
-    }
+  while (csv.next_row()) {
+    const io::FieldRow row = csv.row();
+    auto number = [&](Col col) { return field_of[col] ? row.number(*field_of[col], names[col]) : 0.0; };
     scene::ParticleSpec p;
-    const std::string_view id_text = fields[field_of[id]];
-    if (!parse_int(id_text, p.id)) csv_fail(file, line_no, "id", "expected an integer, got " + quote(id_text));
-    p.x = number(x, 0.0);
-    p.y = number(y, 0.0);
-    p.radius = number(radius, 0.0);
-    if (!(p.radius > 0.0)) {
-      csv_fail(file, line_no, "radius", "must be positive, got " + std::string(fields[field_of[radius]]));
-    }
-    p.vx = number(vx, 0.0);
-    p.vy = number(vy, 0.0);
-    p.omega = number(omega, 0.0);
-    const std::string_view mat = fields[field_of[material]];
+    p.id = row.integer(*field_of[id], "id");
+    p.x = number(x);
+    p.y = number(y);
+    p.radius = row.positive(*field_of[radius], "radius");
+    p.vx = number(vx);
+    p.vy = number(vy);
+    p.omega = number(omega);
+    const std::string_view mat = row.fields[*field_of[material]];
     if (last_material < materials.size() && materials[last_material].name == mat) {
       p.material = last_material;
     } else {
@@ -300,22 +221,21 @@ void read_particles_csv(const fs::path& csv, const std::vector<scene::MaterialSp
         mnames.push_back(materials[i].name);
       }
       if (!found) {
-        csv_fail(file, line_no, "material",
-                 "unknown material " + quote(mat) +
-                     (mnames.empty() ? std::string(" (no [[materials]] are defined)")
-                                     : " (defined materials: " + join(mnames) + ")") +
-                     suggest(mat, mnames));
+        throw csv.error("material", "unknown material " + quote(mat) +
+                                        (mnames.empty() ? std::string(" (no [[materials]] are defined)")
+                                                        : " (defined materials: " + join(mnames) + ")") +
+                                        suggest(mat, mnames));
       }
       p.material = last_material;
     }
     out.push_back(p);
     ids.push_back(p.id);
-    lines.push_back(line_no);
+    lines.push_back(csv.line());
   }
   if (const auto dup = first_duplicate(ids)) {
-    csv_fail(file, lines[dup->second], "id",
-             "duplicate id " + std::to_string(ids[dup->second]) + " (first on line " +
-                 std::to_string(lines[dup->first]) + ")");
+    throw io::input_error(file, lines[dup->second], "id",
+                          "duplicate id " + std::to_string(ids[dup->second]) + " (first on line " +
+                              std::to_string(lines[dup->first]) + ")");
   }
 }
 
@@ -466,40 +386,27 @@ constexpr std::array<Choice<scene::SurfaceKind>, 3> surface_kinds{{{"regular", s
 constexpr Range unit_open{0.0, 1.0, true, true};  // (0, 1)
 
 /// A measured profile: a CSV with the header `x,y` (m) and at least two rows of increasing x.
-scene::Profile read_profile_csv(const fs::path& csv) {
-  const std::string file = csv.string();
+scene::Profile read_profile_csv(const fs::path& csv_path) {
+  const std::string file = csv_path.string();
   std::string why;
-  const auto text = read_text(csv, why);
+  const auto text = read_text(csv_path, why);
   if (!text) throw InputError(file + ": cannot read the profile file: " + why);
   scene::Profile p;
-  std::istringstream in(*text);
-  std::string line;
-  std::size_t line_no = 0;
-  bool header = false;
-  while (std::getline(in, line)) {
-    ++line_no;
-    const std::string_view t = trim(line);
-    if (t.empty()) continue;
-    if (!header) {
-      if (t != "x,y") csv_fail(file, line_no, "", "the header must be exactly x,y (metres), got " + quote(t));
-      header = true;
-      continue;
-    }
-    const std::size_t comma = t.find(',');
-    if (comma == std::string_view::npos || t.find(',', comma + 1) != std::string_view::npos)
-      csv_fail(file, line_no, "", "expected two fields x,y");
+  // No byte order mark skipped: the header must be exactly x,y.
+  io::CsvReader csv(*text, file, {.skip_bom = false});
+  if (!csv.read_header()) throw io::input_error(file, std::max<std::size_t>(csv.line(), 1), "", "no header row x,y");
+  if (csv.text() != "x,y") throw csv.error("", "the header must be exactly x,y (metres), got " + quote(csv.text()));
+  while (csv.next_row(true)) {
+    if (csv.fields().size() != 2) throw csv.error("", "expected two fields x,y");
     double x = 0.0, y = 0.0;
-    if (!parse_double(trim(t.substr(0, comma)), x) || !std::isfinite(x))
-      csv_fail(file, line_no, "x", "not a finite number");
-    if (!parse_double(trim(t.substr(comma + 1)), y) || !std::isfinite(y))
-      csv_fail(file, line_no, "y", "not a finite number");
+    if (!io::parse_number(csv.fields()[0], x) || !std::isfinite(x)) throw csv.error("x", "not a finite number");
+    if (!io::parse_number(csv.fields()[1], y) || !std::isfinite(y)) throw csv.error("y", "not a finite number");
     if (!p.x.empty() && !(x > p.x.back()))
-      csv_fail(file, line_no, "x", "must increase from row to row, got " + fmt(x) + " after " + fmt(p.x.back()));
+      throw csv.error("x", "must increase from row to row, got " + fmt(x) + " after " + fmt(p.x.back()));
     p.x.push_back(x);
     p.y.push_back(y);
   }
-  if (!header) csv_fail(file, std::max<std::size_t>(line_no, 1), "", "no header row x,y");
-  if (p.size() < 2) csv_fail(file, line_no, "", "a profile needs at least two points, got " + std::to_string(p.size()));
+  if (p.size() < 2) throw csv.error("", "a profile needs at least two points, got " + std::to_string(p.size()));
   return p;
 }
 

@@ -23,6 +23,7 @@
 #include "interphase/core/error.hpp"
 #include "interphase/core/io/atomic_file.hpp"
 #include "interphase/core/io/snapshot.hpp"
+#include "json_file.hpp"
 #include "option_number.hpp"
 #include "progress.hpp"
 #include "run_layout.hpp"
@@ -54,12 +55,8 @@ fs::path program_path() {
 
 fs::path case_dir(const fs::path& out, const SweepCase& k) { return out / "cases" / k.name; }
 
-json read_json(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) return json();
-  json j = json::parse(in, nullptr, false);
-  return j.is_discarded() ? json() : j;
-}
+/// A JSON file a case's run writes (null until it has).
+json read_json(const fs::path& file) { return try_read_json_file<json>(file); }
 
 /// Where a case stands, from the files its runs leave.
 enum class CaseState { fresh, interrupted, finished };
@@ -182,14 +179,10 @@ std::string cell(const json& j) {
   return "";
 }
 
-const json& at_path(const json& j, const std::vector<const char*>& path) {
+const json& at_path(const json& j, std::string_view path) {
   static const json null;
-  const json* cur = &j;
-  for (const char* p : path) {
-    if (!cur->is_object() || !cur->contains(p)) return null;
-    cur = &(*cur)[p];
-  }
-  return *cur;
+  const json* at = find_key(j, path);
+  return at ? *at : null;
 }
 
 /// A TOML literal as a CSV cell: strings unquoted.
@@ -229,33 +222,33 @@ std::string summary_csv(const Sweep& sweep, const fs::path& out) {
   struct Column {
     const char* name;
     const char* file;  // "summary" or "bands"
-    std::vector<const char*> path;
+    const char* path;  // dotted
   };
   static const std::vector<Column> columns{
-      {"wall_seconds", "summary", {"wall_seconds"}},
-      {"particles", "summary", {"particles"}},
-      {"porosity", "summary", {"porosity"}},
-      {"rt_d50", "summary", {"roughness", "rt_d50"}},
-      {"r_max_d50", "summary", {"roughness", "r_max_d50"}},
-      {"rn", "summary", {"roughness", "rn"}},
-      {"first_peak_stress_ratio", "summary", {"first_peak_stress_ratio"}},
-      {"shear_displacement_at_first_peak_mm", "summary", {"shear_displacement_at_first_peak_mm"}},
-      {"peak_stress_ratio", "summary", {"peak_stress_ratio"}},
-      {"shear_displacement_at_peak_mm", "summary", {"shear_displacement_at_peak_mm"}},
-      {"residual_stress_ratio", "summary", {"residual_stress_ratio"}},
-      {"max_dilation_mm", "summary", {"max_dilation_mm"}},
-      {"max_inertial_number", "summary", {"max_inertial_number"}},
-      {"band_snapshot_mm", "bands", {"shear_band_thickness_d50", "snapshot_mm"}},
-      {"band_thickness_profile_d50", "bands", {"shear_band_thickness_d50", "profile"}},
-      {"band_thickness_strain_d50", "bands", {"shear_band_thickness_d50", "strain"}},
-      {"s2_theta_deg", "bands", {"orientations", "S2", "theta_deg"}},
-      {"phi_p_deg", "bands", {"theory", "phi_p_deg"}},
-      {"psi_p_deg", "bands", {"theory", "lower_half", "psi_p_deg"}},
-      {"beta_deg", "bands", {"theory", "lower_half", "beta_deg"}},
-      {"theta_C", "bands", {"theory", "lower_half", "theta_C"}},
-      {"theta_R", "bands", {"theory", "lower_half", "theta_R"}},
-      {"theta_V", "bands", {"theory", "lower_half", "theta_V"}},
-      {"theta_A", "bands", {"theory", "lower_half", "theta_A"}},
+      {"wall_seconds", "summary", "wall_seconds"},
+      {"particles", "summary", "particles"},
+      {"porosity", "summary", "porosity"},
+      {"rt_d50", "summary", "roughness.rt_d50"},
+      {"r_max_d50", "summary", "roughness.r_max_d50"},
+      {"rn", "summary", "roughness.rn"},
+      {"first_peak_stress_ratio", "summary", "first_peak_stress_ratio"},
+      {"shear_displacement_at_first_peak_mm", "summary", "shear_displacement_at_first_peak_mm"},
+      {"peak_stress_ratio", "summary", "peak_stress_ratio"},
+      {"shear_displacement_at_peak_mm", "summary", "shear_displacement_at_peak_mm"},
+      {"residual_stress_ratio", "summary", "residual_stress_ratio"},
+      {"max_dilation_mm", "summary", "max_dilation_mm"},
+      {"max_inertial_number", "summary", "max_inertial_number"},
+      {"band_snapshot_mm", "bands", "shear_band_thickness_d50.snapshot_mm"},
+      {"band_thickness_profile_d50", "bands", "shear_band_thickness_d50.profile"},
+      {"band_thickness_strain_d50", "bands", "shear_band_thickness_d50.strain"},
+      {"s2_theta_deg", "bands", "orientations.S2.theta_deg"},
+      {"phi_p_deg", "bands", "theory.phi_p_deg"},
+      {"psi_p_deg", "bands", "theory.lower_half.psi_p_deg"},
+      {"beta_deg", "bands", "theory.lower_half.beta_deg"},
+      {"theta_C", "bands", "theory.lower_half.theta_C"},
+      {"theta_R", "bands", "theory.lower_half.theta_R"},
+      {"theta_V", "bands", "theory.lower_half.theta_V"},
+      {"theta_A", "bands", "theory.lower_half.theta_A"},
   };
   std::string csv = "case";
   for (const auto& key : sweep.varied) {

@@ -8,14 +8,12 @@
 
 #include <algorithm>
 #include <array>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <optional>
 #include <span>
@@ -28,6 +26,7 @@
 #include <vector>
 
 #include "interphase/core/error.hpp"
+#include "interphase/core/io/text_file.hpp"
 #include "interphase/core/scene/scene_spec.hpp"
 
 namespace interphase::cli::schema {
@@ -130,39 +129,28 @@ inline std::string describe(const toml::node& n) {
   return out;
 }
 
-/// The whole file, or nullopt with the reason in `why`.
+/// The whole file (io::try_read_text), or nullopt with the reason in `why`.
 inline std::optional<std::string> read_text(const fs::path& p, std::string& why) {
-  std::error_code ec;
-  const auto st = fs::status(p, ec);
-  if (ec || !fs::exists(st)) {
-    why = "no such file";
-    return std::nullopt;
+  io::ReadFailure failure;
+  auto text = io::try_read_text(p, failure);
+  if (text) return text;
+  switch (failure.kind) {
+    case io::ReadFailure::Kind::no_such_file:
+      why = "no such file";
+      break;
+    case io::ReadFailure::Kind::is_directory:
+      why = "is a directory, not a file";
+      break;
+    case io::ReadFailure::Kind::cannot_open:
+      why = std::string("cannot be opened for reading") +
+            (failure.error_number ? std::string(": ") + std::strerror(failure.error_number) : "");
+      break;
+    case io::ReadFailure::Kind::read_error:
+    case io::ReadFailure::Kind::none:
+      why = "read error";
+      break;
   }
-  if (fs::is_directory(st)) {
-    why = "is a directory, not a file";
-    return std::nullopt;
-  }
-  std::ifstream in(p, std::ios::binary);
-  if (!in) {
-    const int err = errno;
-    why = std::string("cannot be opened for reading") + (err ? std::string(": ") + std::strerror(err) : "");
-    return std::nullopt;
-  }
-  std::string text;
-  if (fs::is_regular_file(st)) {
-    text.resize(static_cast<std::size_t>(fs::file_size(p, ec)));
-    in.read(text.data(), static_cast<std::streamsize>(text.size()));
-    text.resize(static_cast<std::size_t>(in.gcount()));
-  } else {
-    std::ostringstream os;
-    os << in.rdbuf();
-    text = std::move(os).str();
-  }
-  if (in.bad()) {
-    why = "read error";
-    return std::nullopt;
-  }
-  return text;
+  return std::nullopt;
 }
 
 // ---------------------------------------------------------------------------------------------

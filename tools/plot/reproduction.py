@@ -12,9 +12,8 @@ been run says which command runs it.
 Definitions used here:
   peak             first_peak_stress_ratio (the paper's peak: the first maximum followed by
                    softening), the largest value beside it
-  onset of         the shear displacement where the stress ratio's slope, over 0.2 mm windows
-  nonlinearity     from where it passes a tenth of its largest value, first falls below half
-                   the steepest slope before it
+  onset of         onset_of_nonlinearity_mm of the case's summary.json (the run computes it:
+  nonlinearity     core/analysis/stress_peak.hpp)
   localised        at a snapshot whose strain-field band (bands.json) stands at least twice
                    above the far field
 Usage: reproduction.py DIR
@@ -72,36 +71,6 @@ class SweepResult:
 
     def case_dir(self, row):
         return os.path.join(self.dir, "cases", row["case"])
-
-
-def onset_of_nonlinearity(series_path, window=0.2):
-    """Where the stress ratio's slope over `window` mm first falls below half the largest
-    slope seen before it (the end of the stiff, nearly linear rise), or None."""
-    rows = list(csv.DictReader(open(series_path)))
-    u = [float(r["shear_displacement_mm"]) for r in rows]
-    s = [float(r["stress_ratio"]) for r in rows]
-
-    def slope(a, b):
-        idx = [i for i in range(len(u)) if a <= u[i] <= b]
-        if len(idx) < 2:
-            return None
-        n = len(idx)
-        mu = sum(u[i] for i in idx) / n
-        ms = sum(s[i] for i in idx) / n
-        den = sum((u[i] - mu) ** 2 for i in idx)
-        return sum((u[i] - mu) * (s[i] - ms) for i in idx) / den if den > 0 else None
-
-    steepest = 0.0
-    top = max(s) if s else 0.0
-    a = next((u[i] for i in range(len(s)) if s[i] >= 0.1 * top), 0.0)  # past the seating jump
-    while a + window <= u[-1]:
-        k = slope(a, a + window)
-        if k is not None:
-            if steepest > 0 and k < 0.5 * steepest:
-                return a
-            steepest = max(steepest, k)
-        a += window / 2
-    return None
 
 
 def localisation_snapshots(bands_path):
@@ -177,7 +146,8 @@ def main(directory):
     if a is None:
         lines += [missing("group-1") if g1 is None else "Simulation A (R_t = 1 D50) has not finished in group-1.", ""]
     else:
-        onset = onset_of_nonlinearity(os.path.join(g1.case_dir(a), "series.csv"))
+        with open(os.path.join(g1.case_dir(a), "summary.json")) as f:
+            onset = json.load(f).get("onset_of_nonlinearity_mm")  # computed by the run (core/analysis)
         snaps = localisation_snapshots(os.path.join(g1.case_dir(a), "bands.json"))
         first = next((u for u, loc in snaps if loc), None)
         peak = number(a["shear_displacement_at_first_peak_mm"])

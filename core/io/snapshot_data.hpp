@@ -1,0 +1,20 @@
+// The snapshot type alone (ids, positions, radii, rotations, velocities), for code that reads or
+// analyses snapshots without the engine that snapshot.hpp takes them from.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace interphase::io {
+
+/// One configuration, ordered by the particles' stable tags. SI units: m, rad, m/s, rad/s.
+struct Snapshot {
+  double time = 0.0;
+  std::int64_t step = 0;
+  std::vector<std::int64_t> id;
+  std::vector<double> x, y, radius, rotation, vx, vy, omega;
+  [[nodiscard]] std::size_t size() const noexcept { return id.size(); }
+};
+
+}  // namespace interphase::io
