@@ -10,6 +10,10 @@
 #include <limits>
 #include <string_view>
 
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/LU>
+
 #include "detail/bins.hpp"
 #include "kinematics.hpp"
 
@@ -27,30 +31,20 @@ struct SplineWeight {
   return {0.0, 0.0};
 }
 
-using Vec3 = std::array<double, 3>;
-/// Sums over a support; an index a * 3 + b into a symmetric 3x3 uses only a <= b.
+/// Sums over a support, in the normalised coordinates p = (1, xi, eta) of the linear basis.
 struct MlsSums {
-  std::array<double, 9> m{}, mx{}, my{};  ///< sum w p p^T and its derivatives
-  std::array<Vec3, 2> s{}, sx{}, sy{};    ///< sum w p u_a, and with dw/dX, dw/dY
-  std::array<Vec3, 4> t{};                ///< sum w p (R - I)_ak, ak = xx, xy, yx, yy
+  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();   ///< the moment matrix sum w p p^T
+  Eigen::Matrix3d mx = Eigen::Matrix3d::Zero();  ///< its derivatives along X and Y: sum dw/dX p p^T
+  Eigen::Matrix3d my = Eigen::Matrix3d::Zero();
+  std::array<Eigen::Vector3d, 2> s{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};   ///< sum w p u_a
+  std::array<Eigen::Vector3d, 2> sx{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  ///< with dw/dX
+  std::array<Eigen::Vector3d, 2> sy{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  ///< with dw/dY
+  /// sum w p (R - I)_ak, ak = xx, xy, yx, yy
+  std::array<Eigen::Vector3d, 4> t{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                   Eigen::Vector3d::Zero()};
   double weight = 0.0;
   std::size_t nodes = 0;
 };
-
-[[nodiscard]] inline Vec3 solve_symmetric(const std::array<double, 9>& m, const Vec3& b, double det) noexcept {
-  const double a00 = m[0], a01 = m[1], a02 = m[2], a11 = m[4], a12 = m[5], a22 = m[8];
-  const double c00 = a11 * a22 - a12 * a12, c01 = a02 * a12 - a01 * a22, c02 = a01 * a12 - a02 * a11;
-  const double c11 = a00 * a22 - a02 * a02, c12 = a01 * a02 - a00 * a12, c22 = a00 * a11 - a01 * a01;
-  return {(c00 * b[0] + c01 * b[1] + c02 * b[2]) / det, (c01 * b[0] + c11 * b[1] + c12 * b[2]) / det,
-          (c02 * b[0] + c12 * b[1] + c22 * b[2]) / det};
-}
-[[nodiscard]] inline double dot(const Vec3& a, const Vec3& b) noexcept {
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-[[nodiscard]] inline Vec3 times(const std::array<double, 9>& m, const Vec3& v) noexcept {
-  return {m[0] * v[0] + m[1] * v[1] + m[2] * v[2], m[1] * v[0] + m[4] * v[1] + m[5] * v[2],
-          m[2] * v[0] + m[5] * v[1] + m[8] * v[2]};
-}
 }  // namespace detail
 
 /// u^h(X) = sum_i phi_i(X) u_i(X), with phi_i the moving-least-squares shape functions of a
@@ -110,49 +104,45 @@ struct OSullivan2003 {
       const auto q = static_cast<std::size_t>(bins.original_index(slot));
       const Displacement u = in.motion.of_point(q, -xi * radius, -eta * radius);
       const Gradient rot = in.motion.rotation_part(q);
-      const detail::Vec3 p{1.0, xi, eta};
-      for (int r = 0; r < 3; ++r) {
-        for (int c = r; c < 3; ++c) {
-          const double pp = p[static_cast<std::size_t>(r)] * p[static_cast<std::size_t>(c)];
-          const auto at = static_cast<std::size_t>(r * 3 + c);
-          a.m[at] += w * pp, a.mx[at] += wx * pp, a.my[at] += wy * pp;
-        }
-        const auto rr = static_cast<std::size_t>(r);
-        a.s[0][rr] += w * p[rr] * u.x, a.s[1][rr] += w * p[rr] * u.y;
-        a.sx[0][rr] += wx * p[rr] * u.x, a.sx[1][rr] += wx * p[rr] * u.y;
-        a.sy[0][rr] += wy * p[rr] * u.x, a.sy[1][rr] += wy * p[rr] * u.y;
-        a.t[0][rr] += w * p[rr] * rot.xx, a.t[1][rr] += w * p[rr] * rot.xy;
-        a.t[2][rr] += w * p[rr] * rot.yx, a.t[3][rr] += w * p[rr] * rot.yy;
-      }
+      const Eigen::Vector3d p(1.0, xi, eta);
+      const Eigen::Matrix3d pp = p * p.transpose();
+      a.m += w * pp;
+      a.mx += wx * pp;
+      a.my += wy * pp;
+      a.s[0] += w * u.x * p, a.s[1] += w * u.y * p;
+      a.sx[0] += wx * u.x * p, a.sx[1] += wx * u.y * p;
+      a.sy[0] += wy * u.x * p, a.sy[1] += wy * u.y * p;
+      a.t[0] += w * rot.xx * p, a.t[1] += w * rot.xy * p;
+      a.t[2] += w * rot.yx * p, a.t[3] += w * rot.yy * p;
       a.weight += w;
       ++a.nodes;
     });
-    for (auto* m : {&a.m, &a.mx, &a.my}) (*m)[3] = (*m)[1], (*m)[6] = (*m)[2], (*m)[7] = (*m)[5];
     return a;
   }
 
-  /// Solves the moment equations and writes u^h and, for an inside point, its gradient.
+  /// Solves the moment equations and writes u^h and, for an inside point, its gradient. With
+  /// gamma = M^-1 p(0) (M the moment matrix, p(0) = (1, 0, 0) the basis at the point), the
+  /// shape functions are phi_i = w_i p_i . gamma, and their derivatives follow from
+  /// d gamma / dX_k = M^-1 (dp(0)/dX_k - dM/dX_k gamma), dp(0)/dX_k being 1/support in the
+  /// k-th basis slot. A support with too few particles, or collinear ones, leaves M (nearly)
+  /// singular: no fit there.
   template <class Measure>
   static void fit(const detail::MlsSums& a, double radius, bool inside, GridKinematics& out, std::size_t k) {
-    const auto& m = a.m;
-    const double det =
-        m[0] * (m[4] * m[8] - m[5] * m[5]) - m[1] * (m[1] * m[8] - m[5] * m[2]) + m[2] * (m[1] * m[5] - m[4] * m[2]);
-    if (a.nodes < 3 || !(det > 1e-9 * a.weight * a.weight * a.weight)) return;
-    const detail::Vec3 gamma = detail::solve_symmetric(m, {1.0, 0.0, 0.0}, det);
-    const auto gamma_k = [&](const std::array<double, 9>& mk, int axis) {
-      detail::Vec3 b = detail::times(mk, gamma);
-      for (auto& v : b) v = -v;
-      b[static_cast<std::size_t>(axis)] += 1.0 / radius;
-      return detail::solve_symmetric(m, b, det);
+    if (a.nodes < 3 || !(a.m.determinant() > 1e-9 * a.weight * a.weight * a.weight)) return;
+    const Eigen::LDLT<Eigen::Matrix3d> moments(a.m);
+    const Eigen::Vector3d gamma = moments.solve(Eigen::Vector3d::UnitX());
+    const auto gamma_k = [&](const Eigen::Matrix3d& mk, int axis) -> Eigen::Vector3d {
+      Eigen::Vector3d b = -(mk * gamma);
+      b[axis] += 1.0 / radius;
+      return moments.solve(b);
     };
-    const detail::Vec3 gx = gamma_k(a.mx, 1), gy = gamma_k(a.my, 2);
-    out.ux[k] = detail::dot(gamma, a.s[0]);
-    out.uy[k] = detail::dot(gamma, a.s[1]);
+    const Eigen::Vector3d gx = gamma_k(a.mx, 1), gy = gamma_k(a.my, 2);
+    out.ux[k] = gamma.dot(a.s[0]);
+    out.uy[k] = gamma.dot(a.s[1]);
     if (!inside) return;
-    const auto d = [&](int comp, const detail::Vec3& gk, const std::array<detail::Vec3, 2>& sk, int rot) {
+    const auto d = [&](int comp, const Eigen::Vector3d& gk, const std::array<Eigen::Vector3d, 2>& sk, int rot) {
       const auto c = static_cast<std::size_t>(comp);
-      return detail::dot(gk, a.s[c]) + detail::dot(gamma, sk[c]) +
-             detail::dot(gamma, a.t[static_cast<std::size_t>(rot)]);
+      return gk.dot(a.s[c]) + gamma.dot(sk[c]) + gamma.dot(a.t[static_cast<std::size_t>(rot)]);
     };
     out.strain[k] = Measure::of({d(0, gx, a.sx, 0), d(0, gy, a.sy, 1), d(1, gx, a.sx, 2), d(1, gy, a.sy, 3)});
     out.defined[k] = 1;
