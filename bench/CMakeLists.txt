@@ -6,11 +6,14 @@ target_link_libraries(bench_engine PRIVATE interphase::interphase interphase_pro
 add_executable(bench_strain bench_strain.cpp)
 target_link_libraries(bench_strain PRIVATE interphase::interphase interphase_project_flags benchmark::benchmark)
 
-# Thread scaling of a scene file, one thread count taking turns with another (needs the
-# command line's scene loader).
-if(TARGET interphase_cli)
+# Thread scaling of a scene file, one thread count taking turns with another (needs the scene
+# files' library, tools/scene; CLI11 and nlohmann-json for its own options and JSON line).
+if(TARGET interphase_scene_files)
+  find_package(CLI11 CONFIG REQUIRED)
+  find_package(nlohmann_json 3 REQUIRED)
   add_executable(bench_scene_threads scene_threads.cpp)
-  target_link_libraries(bench_scene_threads PRIVATE interphase_cli interphase_project_flags)
+  target_link_libraries(bench_scene_threads PRIVATE interphase_scene_files interphase_project_flags CLI11::CLI11
+                                                    nlohmann_json::nlohmann_json)
 endif()
 if(TARGET bench_scene_threads AND INTERPHASE_BUILD_TESTS)
   # Smoke tests (no timing asserted): it runs a generic scene and prints its JSON line (each

@@ -4,8 +4,23 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
+# The scene files' schemas (tools/scene), one translation unit per scene kind: a library of
+# its own, which needs toml++ but not CLI11 or nlohmann-json, for the benchmarks as well.
+add_library(interphase_scene_files STATIC
+  scene/scene_loader.cpp
+  scene/generic_scene_schema.cpp
+  scene/interface_shear_schema.cpp
+  scene/scene_overrides.cpp
+)
+target_include_directories(interphase_scene_files PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/scene")
+target_link_libraries(interphase_scene_files
+  PUBLIC
+    interphase::interphase
+    tomlplusplus::tomlplusplus
+  PRIVATE
+    interphase_project_flags)
+
 set(INTERPHASE_CLI_SOURCES
-  cli/scene_loader.cpp
   cli/scene_reference.cpp
   cli/cli.cpp
   cli/run_scene.cpp
@@ -27,6 +42,7 @@ set_source_files_properties(cli/figures.cpp PROPERTIES
 target_include_directories(interphase_cli PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/cli")
 target_link_libraries(interphase_cli
   PUBLIC
+    interphase_scene_files
     interphase::interphase
     tomlplusplus::tomlplusplus
     CLI11::CLI11

@@ -23,9 +23,13 @@ function(interphase_fuzz_target name corpus)
   endif()
 endfunction()
 
+# The scene library's sources (tools/scene) are compiled into the target rather than linked
+# from interphase_scene_files, so that they carry the fuzzer's instrumentation.
 find_package(tomlplusplus REQUIRED)
-interphase_fuzz_target(scene scene "${PROJECT_SOURCE_DIR}/tools/cli/scene_loader.cpp")
-target_include_directories(fuzz_scene PRIVATE "${PROJECT_SOURCE_DIR}/tools/cli")
+set(_scene "${PROJECT_SOURCE_DIR}/tools/scene")
+interphase_fuzz_target(scene scene "${_scene}/scene_loader.cpp" "${_scene}/generic_scene_schema.cpp"
+                       "${_scene}/interface_shear_schema.cpp" "${_scene}/scene_overrides.cpp")
+target_include_directories(fuzz_scene PRIVATE "${_scene}")
 target_link_libraries(fuzz_scene PRIVATE tomlplusplus::tomlplusplus)
 interphase_fuzz_target(snapshot snapshot)
 interphase_fuzz_target(lammps lammps)

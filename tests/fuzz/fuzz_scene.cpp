@@ -1,5 +1,6 @@
-// libFuzzer target: the scene loader (tools/cli/scene_loader.cpp) on arbitrary bytes. Bad input
-// must end in an InputError; any other exception, a crash or a sanitizer report is a bug.
+// libFuzzer target: the scene loader (tools/scene: scene_loader.cpp and the schemas beside it)
+// on arbitrary bytes. Bad input must end in an InputError; any other exception, a crash or a
+// sanitizer report is a bug.
 #include <unistd.h>
 
 #include <cstddef>
