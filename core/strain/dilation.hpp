@@ -1,5 +1,5 @@
 // The mobilised dilation angle psi and the direction beta of the major principal strain
-// increment, averaged over a rectangular sampling region (Section 3.5 of the paper: psi_p and
+// increment, averaged over a rectangular sampling region (section 3.4.5 of the paper: psi_p and
 // beta feed the shear band orientations of Eqs. 3-5 to 3-10).
 //
 // Sign conventions. Strain tensors here are extension positive (Eqs. 3-1, 3-2 as written);
