@@ -19,6 +19,7 @@
 set(test_unit_sources
     kernels/test_epsd_rolling.cpp
     kernels/test_hertz_normal.cpp
+    kernels/test_mass_model.cpp
     kernels/test_mindlin_tangential.cpp
     kernels/test_pair_kernel.cpp
     kernels/test_viscous_damping.cpp
