@@ -123,8 +123,9 @@ class RunMonitor {
   [[nodiscard]] const io::Snapshot* last_good() const noexcept { return last_good_ ? &*last_good_ : nullptr; }
   [[nodiscard]] std::int64_t last_good_step() const noexcept { return last_good_step_; }
 
-  /// What a checkpoint keeps of the monitor: what it has seen (the last good state is not kept:
-  /// a resumed run has none until its first check).
+  /// The monitor's part of a checkpoint: the smallest critical step, the deepest overlap and
+  /// whether it has warned. The last good state is not part of it, so after a resume
+  /// last_good() is null until a check passes.
   template <class Archive>
   void serialize(Archive& a) {
     a(smallest_critical_);

@@ -28,7 +28,6 @@
 #include "interphase/core/scene/interface_shear.hpp"
 #include "interphase/core/scene/run_monitor.hpp"
 #include "interphase/core/version.hpp"
-#include "json_file.hpp"
 #include "progress.hpp"
 #include "run_layout.hpp"
 #include "run_scene.hpp"
@@ -337,24 +336,49 @@ class ShearRun {
   /// the shortest text that reads back to each double, so the values are the ones in memory).
   /// A resumed run reads the snapshots of its earlier sessions back from their files. Checked
   /// as `interphase bands` checks a run directory, with the same messages.
+  /// The stress ratio's peaks, shear displacements in mm: the largest, and the paper's (Figure
+  /// 3.4: the first maximum before softening, on the series smoothed over 0.1 mm; the largest
+  /// may be a later stick-slip spike); and where the stiff rise ends, where the paper sees
+  /// localisation begin (section 3.4.1).
+  struct Peaks {
+    std::optional<analysis::PeakAt> first;
+    analysis::PeakAt largest;
+    std::optional<double> onset_mm;
+  };
+  [[nodiscard]] Peaks peaks() const {
+    std::vector<double> u, r;
+    for (const auto& [d, s] : record_.ratios) {
+      u.push_back(d);
+      r.push_back(s);
+    }
+    Peaks p;
+    p.largest = {record_.peak, 1e3 * record_.peak_at};
+    const analysis::StressPeak first = analysis::first_peak(u, r, 0.1e-3);
+    if (first.found && std::isfinite(first.ratio)) p.first = analysis::PeakAt{first.ratio, 1e3 * first.displacement};
+    if (const auto onset = analysis::onset_of_nonlinearity(u, r, 0.2e-3)) p.onset_mm = 1e3 * *onset;
+    return p;
+  }
+
+  /// The top of the rough surface at rest, m (0 for a flat base).
+  [[nodiscard]] double surface_top() const {
+    const auto& y = test_->surface().y;
+    return y.empty() ? 0.0 : *std::max_element(y.begin(), y.end());
+  }
+
   analysis::InterfaceShearRecord band_record() const {
     namespace an = analysis;
-    const fs::path snaps = out_ / "snapshots", summary = out_ / "summary.json";
+    const fs::path snaps = out_ / "snapshots";
     an::InterfaceShearRecord r;
     r.frame.d50 = spec_.d50();
     r.frame.rough_x0 = spec_.dead_zone;
     r.frame.rough_x1 = spec_.length - spec_.dead_zone;
     r.frame.box_height = spec_.height;
-    r.frame.surface_top = json_number(summary_, summary, "surface_top_m");
+    r.frame.surface_top = surface_top();
     const scene::Profile& surface = test_->surface();
     for (std::size_t k = 0; k < surface.size(); ++k) r.surface.push_back({surface.x[k], surface.y[k]});
-    // A peak the summary holds as null (none found; JSON has no NaN) is no peak.
-    if (const nlohmann::ordered_json* first = find_key(summary_, "first_peak_stress_ratio");
-        first && first->is_number() && std::isfinite(first->get<double>()))
-      r.first_peak =
-          an::PeakAt{first->get<double>(), json_number(summary_, summary, "shear_displacement_at_first_peak_mm")};
-    r.largest_peak = an::PeakAt{json_number(summary_, summary, "peak_stress_ratio"),
-                                json_number(summary_, summary, "shear_displacement_at_peak_mm")};
+    const Peaks p = peaks();
+    r.first_peak = p.first;
+    r.largest_peak = p.largest;
     r.columns = column_rows(record_.columns, out_ / "columns.csv");
 
     // start.csv as read back, its particles on the lines after the header.
@@ -461,24 +485,12 @@ class ShearRun {
     j["threads"] = omp_get_max_threads();
     j["kernel_isa"] = kernel_isa_name(kernel_isa());
     j["resumed"] = resumed_;
-    j["peak_stress_ratio"] = record_.peak;
-    j["shear_displacement_at_peak_mm"] = 1e3 * record_.peak_at;
-    // The paper's peak (Figure 3.4): the first maximum before softening, on the series smoothed
-    // over 0.1 mm; the largest value above may be a later stick-slip spike.
-    {
-      std::vector<double> u, r;
-      for (const auto& [d, s] : record_.ratios) {
-        u.push_back(d);
-        r.push_back(s);
-      }
-      const analysis::StressPeak first = analysis::first_peak(u, r, 0.1e-3);
-      j["first_peak_stress_ratio"] = first.found ? nlohmann::json(first.ratio) : nlohmann::json(nullptr);
-      j["shear_displacement_at_first_peak_mm"] =
-          first.found ? nlohmann::json(1e3 * first.displacement) : nlohmann::json(nullptr);
-      // Where the stiff rise ends: the paper sees localisation begin there (section 3.4.1).
-      const auto onset = analysis::onset_of_nonlinearity(u, r, 0.2e-3);
-      j["onset_of_nonlinearity_mm"] = onset ? nlohmann::json(1e3 * *onset) : nlohmann::json(nullptr);
-    }
+    const Peaks p = peaks();
+    j["peak_stress_ratio"] = p.largest.ratio;
+    j["shear_displacement_at_peak_mm"] = p.largest.u_mm;
+    j["first_peak_stress_ratio"] = p.first ? nlohmann::json(p.first->ratio) : nlohmann::json(nullptr);
+    j["shear_displacement_at_first_peak_mm"] = p.first ? nlohmann::json(p.first->u_mm) : nlohmann::json(nullptr);
+    j["onset_of_nonlinearity_mm"] = p.onset_mm ? nlohmann::json(*p.onset_mm) : nlohmann::json(nullptr);
     j["residual_stress_ratio"] = residual;
     j["max_dilation_mm"] = 1e3 * record_.max_dilation;
     j["max_inertial_number"] = record_.max_inertial;
@@ -489,8 +501,7 @@ class ShearRun {
     j["d50_m"] = d50;
     j["box"] = {{"length_m", spec_.length}, {"height_m", spec_.height}, {"dead_zone_m", spec_.dead_zone}};
     j["sample_height_m"] = test.top_at_start();
-    const auto& sy = test.surface().y;
-    j["surface_top_m"] = sy.empty() ? 0.0 : *std::max_element(sy.begin(), sy.end());
+    j["surface_top_m"] = surface_top();
     std::vector<double> snapshots_mm;
     for (const double u : spec_.snapshot_displacements) snapshots_mm.push_back(1e3 * u);
     j["snapshots_mm"] = snapshots_mm;
