@@ -1,0 +1,116 @@
+// Statistics of an ensemble of replicate runs (the same case on several grain samples): the
+// mean, the sample standard deviation and the half-width of the 95 % confidence interval of the
+// mean from Student's t distribution, so that a finding is reported with its uncertainty.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <optional>
+#include <span>
+#include <stdexcept>
+
+namespace interphase::analysis {
+
+namespace detail {
+
+/// The continued fraction of the regularized incomplete beta function (modified Lentz), which
+/// converges fast for x < (a + 1) / (a + b + 2).
+inline double incomplete_beta_fraction(double a, double b, double x) {
+  constexpr double tiny = 1e-300;
+  constexpr double eps = 1e-16;
+  double c = 1.0;
+  double d = 1.0 - (a + b) * x / (a + 1.0);
+  if (std::abs(d) < tiny) d = tiny;
+  d = 1.0 / d;
+  double h = d;
+  for (int m = 1; m <= 1000; ++m) {
+    const double md = m;
+    // The even step, then the odd step of the fraction.
+    double num = md * (b - md) * x / ((a + 2.0 * md - 1.0) * (a + 2.0 * md));
+    d = 1.0 + num * d;
+    c = 1.0 + num / c;
+    d = 1.0 / (std::abs(d) < tiny ? tiny : d);
+    c = std::abs(c) < tiny ? tiny : c;
+    h *= d * c;
+    num = -(a + md) * (a + b + md) * x / ((a + 2.0 * md) * (a + 2.0 * md + 1.0));
+    d = 1.0 + num * d;
+    c = 1.0 + num / c;
+    d = 1.0 / (std::abs(d) < tiny ? tiny : d);
+    c = std::abs(c) < tiny ? tiny : c;
+    const double delta = d * c;
+    h *= delta;
+    if (std::abs(delta - 1.0) < eps) break;
+  }
+  return h;
+}
+
+/// I_x(a, b), the regularized incomplete beta function, for a, b > 0 and 0 <= x <= 1.
+inline double regularized_incomplete_beta(double a, double b, double x) {
+  if (x <= 0.0) return 0.0;
+  if (x >= 1.0) return 1.0;
+  const double log_front =
+      std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) + b * std::log1p(-x);
+  const double front = std::exp(log_front);
+  if (x < (a + 1.0) / (a + b + 2.0)) return front * incomplete_beta_fraction(a, b, x) / a;
+  return 1.0 - front * incomplete_beta_fraction(b, a, 1.0 - x) / b;
+}
+
+}  // namespace detail
+
+/// The cumulative distribution of Student's t with `dof` > 0 degrees of freedom.
+inline double student_t_cdf(double t, double dof) {
+  const double tail = 0.5 * detail::regularized_incomplete_beta(0.5 * dof, 0.5, dof / (dof + t * t));
+  return t >= 0.0 ? 1.0 - tail : tail;
+}
+
+/// The quantile t(p, dof) of Student's t, for 0 < p < 1 and dof > 0: the t with
+/// student_t_cdf(t, dof) = p, found by bisection to the last bits (the cdf is monotone).
+inline double student_t_quantile(double p, double dof) {
+  if (!(p > 0.0 && p < 1.0)) throw std::invalid_argument("student_t_quantile: p must lie in (0, 1)");
+  if (!(dof > 0.0)) throw std::invalid_argument("student_t_quantile: the degrees of freedom must be positive");
+  if (p == 0.5) return 0.0;
+  if (p < 0.5) return -student_t_quantile(1.0 - p, dof);
+  double lo = 0.0, hi = 1.0;
+  while (student_t_cdf(hi, dof) < p) {
+    lo = hi;
+    hi *= 2.0;
+    if (!std::isfinite(hi)) return std::numeric_limits<double>::infinity();
+  }
+  for (int i = 0; i < 200 && hi - lo > 4.0 * std::numeric_limits<double>::epsilon() * hi; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (student_t_cdf(mid, dof) < p ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+/// What an ensemble says about one quantity: n values, their mean, the sample standard
+/// deviation (divisor n - 1) and the half-width of the 95 % interval of the mean,
+/// t(0.975, n - 1) sd / sqrt(n). With one value the spread is unknown (no sd, no interval).
+struct EnsembleSummary {
+  std::size_t n = 0;
+  double mean = std::numeric_limits<double>::quiet_NaN();
+  std::optional<double> sd;
+  std::optional<double> ci95;
+  /// The interval's ends, mean -+ ci95 (the mean itself when there is no interval).
+  double low() const { return ci95 ? mean - *ci95 : mean; }
+  double high() const { return ci95 ? mean + *ci95 : mean; }
+};
+
+/// The summary of `values` (each finite; none gives n = 0 and a NaN mean).
+inline EnsembleSummary summarize(std::span<const double> values) {
+  EnsembleSummary s;
+  s.n = values.size();
+  if (s.n == 0) return s;
+  double sum = 0.0;
+  for (const double v : values) sum += v;
+  s.mean = sum / static_cast<double>(s.n);
+  if (s.n < 2) return s;
+  double squares = 0.0;  // two passes: no cancellation for values far from zero
+  for (const double v : values) squares += (v - s.mean) * (v - s.mean);
+  s.sd = std::sqrt(squares / static_cast<double>(s.n - 1));
+  s.ci95 = student_t_quantile(0.975, static_cast<double>(s.n - 1)) * *s.sd / std::sqrt(static_cast<double>(s.n));
+  return s;
+}
+
+}  // namespace interphase::analysis
