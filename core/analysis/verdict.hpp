@@ -26,16 +26,16 @@ enum class Agreement { agrees, disagrees, undecided };
 
 struct Verdict {
   Agreement agreement = Agreement::undecided;
-  std::size_t n = 0;        ///< the ensemble's size
-  double difference = 0.0;  ///< the mean minus the nearest end of the paper's range (0 inside it)
-  double uncertainty = 0.0; ///< the interval's half-width (0 when n < 2)
+  std::size_t n = 0;         ///< the ensemble's size
+  double difference = 0.0;   ///< the mean minus the nearest end of the paper's range (0 inside it)
+  double uncertainty = 0.0;  ///< the interval's half-width (0 when n < 2)
 };
 
 inline Verdict judge(const EnsembleSummary& engine, const PaperValue& paper) {
   Verdict v;
   v.n = engine.n;
   if (engine.n == 0 || !std::isfinite(engine.mean)) return v;
-  v.difference = engine.mean < paper.low ? engine.mean - paper.low
+  v.difference = engine.mean < paper.low    ? engine.mean - paper.low
                  : engine.mean > paper.high ? engine.mean - paper.high
                                             : 0.0;
   if (!engine.ci95) return v;  // one sample: no interval, nothing can be decided

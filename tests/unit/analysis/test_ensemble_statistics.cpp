@@ -18,7 +18,8 @@ TEST_CASE("Student's t quantiles match the tables and the closed forms", "[analy
   // t = (2p - 1) sqrt(2 / (4 p (1 - p))).
   for (const double p : {0.6, 0.9, 0.975, 0.995}) {
     CHECK_THAT(analysis::student_t_quantile(p, 1.0), within_rel(std::tan(M_PI * (p - 0.5)), 1e-12));
-    CHECK_THAT(analysis::student_t_quantile(p, 2.0), within_rel((2 * p - 1) * std::sqrt(2.0 / (4 * p * (1 - p))), 1e-12));
+    CHECK_THAT(analysis::student_t_quantile(p, 2.0),
+               within_rel((2 * p - 1) * std::sqrt(2.0 / (4 * p * (1 - p))), 1e-12));
   }
   // Tabulated t(0.975, dof), to the tables' 10 digits.
   CHECK_THAT(analysis::student_t_quantile(0.975, 3.0), within_rel(3.182446305, 1e-9));

@@ -1,0 +1,239 @@
+// `interphase run`: the files of the contract for both kinds of scene, a rejected scene that
+// leaves an earlier run alone, and stopping, resuming and surviving a kill.
+#include <catch2/catch.hpp>
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cli_support.hpp"
+
+using namespace interphase::cli_testing;
+
+TEST_CASE("interphase run writes the summary, series, trajectory and snapshots of the contract", "[cli][run]") {
+  const TempDir dir;
+  const fs::path file =
+      dir.write("scene.toml", edit(base, "steps = 100", "steps = 100\n\n[output]\nevery = 25\nsnapshot_every = 50"));
+  const fs::path out = dir.path() / "out";
+  const auto r = run_main({"run", file.string(), "--out", out.string(), "--threads", "1"});
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const std::string summary = slurp(out / "summary.json");
+  for (const char* key :
+       {"\"particles\": 2", "\"steps\": 100", "\"dt_s\"", "\"wall_seconds\"", "\"particle_steps_per_second\"",
+        "\"dt_rayleigh_s\"", "\"dt_critical_at_working_force_s\"", "\"model\": \"hertz+viscous+mindlin+rolling:none\""})
+    CHECK_THAT(summary, Contains(key));
+  const std::string trajectory = slurp(out / "trajectory.csv");
+  CHECK(trajectory.rfind("step,time,id,x,y,vx,vy,omega,rotation,fx,fy,torque\n", 0) == 0);
+  CHECK(std::count(trajectory.begin(), trajectory.end(), '\n') == 1 + 5 * 2);  // steps 0, 25, 50, 75, 100
+  const std::string series = slurp(out / "series.csv");
+  CHECK(series.rfind(
+            "step,time_s,kinetic_energy_j,elastic_energy_j,contacts,wall_contacts,max_overlap_ratio,wall_wall-0_fx_n",
+            0) == 0);
+  for (const char* snap : {"initial.csv", "step-50.csv", "step-100.csv", "final.csv"}) {
+    INFO(snap);
+    const std::string s = slurp(out / "snapshots" / snap);
+    CHECK(s.rfind("id,x,y,radius,rotation", 0) == 0);
+    CHECK(std::count(s.begin(), s.end(), '\n') == 3);
+  }
+  for (const auto& entry : fs::recursive_directory_iterator(out))
+    CHECK_THAT(entry.path().string(), !Contains(".tmp-"));  // no temporary file left behind
+}
+
+TEST_CASE("A rejected scene leaves the files of an earlier run in DIR untouched", "[cli][run]") {
+  const TempDir dir;
+  const fs::path out = dir.path() / "out";
+  const fs::path good = dir.write("good.toml", base);
+  REQUIRE(run_main({"run", good.string(), "--out", out.string(), "--no-progress"}).status == 0);
+  const std::string before = slurp(out / "summary.json") + slurp(out / "trajectory.csv");
+  const fs::path bad = dir.write("bad.toml", edit(base, "shear_modulus = 29.0e9", "shear_modulus = -1"));
+  CHECK(run_main({"run", bad.string(), "--out", out.string()}).status == 2);
+  CHECK(slurp(out / "summary.json") + slurp(out / "trajectory.csv") == before);
+}
+
+TEST_CASE("A listed packing that overlaps too deeply is refused, or run with a warning when it is meant to relax",
+          "[cli][run]") {
+  const TempDir dir;
+  const fs::path out = dir.path() / "out";
+  SECTION("two grains") {
+    // Particles 1 (r = 0.5 mm) and 2 (r = 0.6 mm) 0.35 mm apart: an overlap of 1.5 radii of the smaller.
+    const std::string deep = edit(base, "x = 0.002", "x = 0.00035");
+    const auto refused = run_main({"run", dir.write("scene.toml", deep).string(), "--out", out.string()});
+    CHECK(refused.status == 2);
+    CHECK_THAT(refused.err, Contains("scene.toml: particles 1 and 2 overlap by 1.") &&
+                                Contains("of the smaller radius at the start (limit "
+                                         "initial_state.max_overlap_fraction = 0.1)") &&
+                                Contains("initial_state.overlaps = \"warn\""));
+    CHECK_FALSE(fs::exists(out));  // refused before anything is written
+    const fs::path relax = dir.write("relax.toml", deep + "\n[initial_state]\noverlaps = \"warn\"\n");
+    const auto warned = run_main({"run", relax.string(), "--out", out.string(), "--no-progress"});
+    CHECK(warned.status != 2);
+    CHECK_THAT(warned.err, Contains("warning: particles 1 and 2 overlap by 1.") &&
+                               Contains("the packing relaxes as the run begins"));
+    const fs::path loose = dir.write("loose.toml", deep + "\n[initial_state]\nmax_overlap_fraction = 2.0\n");
+    const auto allowed = run_main({"run", loose.string(), "--out", out.string(), "--no-progress"});
+    CHECK_THAT(allowed.err, !Contains("overlap by"));
+  }
+  SECTION("a grain and a wall") {
+    // Particle 1 (r = 0.5 mm) 0.2 mm above the floor: 0.6 of its radius into it.
+    const std::string deep = edit(base, "y = 0.001", "y = 0.0002");
+    const auto refused = run_main({"run", dir.write("scene.toml", deep).string(), "--out", out.string()});
+    CHECK(refused.status == 2);
+    CHECK_THAT(refused.err, Contains("scene.toml: particle 1 overlaps wall 0 (wall-0) by 0.6"));
+    CHECK_FALSE(fs::exists(out));
+  }
+}
+
+TEST_CASE("A legal but degenerate scene (no particles, no walls) runs and reports sensibly", "[cli][run]") {
+  const TempDir dir;
+  const std::string empty = R"([[materials]]
+name = "sand"
+density = 2650.0
+shear_modulus = 29.0e9
+poisson = 0.3
+
+[time]
+steps = 10
+)";
+  const fs::path file = dir.write("empty.toml", empty);
+  const fs::path out = dir.path() / "out";
+  const auto r = run_main({"run", file.string(), "--out", out.string()});
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(slurp(out / "summary.json"), Contains("\"particles\": 0") && Contains("\"steps\": 10"));
+}
+
+TEST_CASE("interphase run of a small interface shear test writes the contract's files and keys", "[cli][run][slow]") {
+  const TempDir dir;
+  const fs::path file = dir.write("shear.toml", tiny_shear());
+  const fs::path out = dir.path() / "out";
+  const auto r = run_main({"run", file.string(), "--out", out.string(), "--no-progress"});
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const std::string summary = slurp(out / "summary.json");
+  for (const char* key : {"\"particles\"", "\"steps\"", "\"dt_s\"", "\"wall_seconds\"", "\"particle_steps_per_second\"",
+                          "\"peak_stress_ratio\"", "\"shear_displacement_at_peak_mm\"", "\"residual_stress_ratio\"",
+                          "\"first_peak_stress_ratio\"", "\"shear_displacement_at_first_peak_mm\"",
+                          "\"max_dilation_mm\"", "\"max_inertial_number\"", "\"porosity\"", "\"rn\": 1.0"})
+    CHECK_THAT(summary, Contains(key));
+  const std::string series = slurp(out / "series.csv");
+  CHECK(series.rfind("step,time_s,shear_displacement_mm,normal_stress_kpa,shear_stress_kpa", 0) == 0);
+  CHECK(std::count(series.begin(), series.end(), '\n') >= 11);  // the start and every 0.02 mm
+  const std::string columns = slurp(out / "columns.csv");
+  CHECK(columns.rfind("snapshot_mm,column,id,x0_mm,y0_mm,x_mm,y_mm,ux_mm,uy_mm\n0.10,1,", 0) == 0);
+  CHECK_THAT(columns, Contains("\n0.20,16,"));
+  for (const char* snap : {"start.csv", "shear-0.10mm.csv", "shear-0.20mm.csv", "final.csv"})
+    CHECK(fs::exists(out / "snapshots" / snap));
+  CHECK(fs::exists(out / "surface.csv"));
+  CHECK_FALSE(fs::exists(out / "checkpoint.bin"));  // a finished run leaves none
+  // The figures (tools/install-deps installs python3-matplotlib).
+  for (const char* fig : {"stress_ratio_dilation.png", "columns.png", "column_profile.png"})
+    CHECK(fs::exists(out / "figures" / fig));
+
+  // Stopped at 0.1 mm and resumed on another thread count: the same outputs, to the byte.
+  const fs::path split = dir.path() / "split";
+  const auto stopped =
+      run_main({"run", file.string(), "--out", split.string(), "--no-progress", "--no-figures", "--stop-at", "0.1"});
+  INFO(stopped.err);
+  REQUIRE(stopped.status == 0);
+  CHECK(fs::exists(split / "checkpoint.bin"));
+  CHECK_FALSE(fs::exists(split / "summary.json"));
+  CHECK_THAT(stopped.err, Contains("interphase run --resume"));
+  const auto resumed = run_main({"run", "--resume", split.string(), "--no-progress", "--no-figures", "--threads", "1"});
+  INFO(resumed.err);
+  REQUIRE(resumed.status == 0);
+  CHECK(slurp(split / "series.csv") == series);
+  CHECK(slurp(split / "columns.csv") == columns);
+  for (const char* snap : {"start.csv", "shear-0.10mm.csv", "shear-0.20mm.csv", "final.csv"})
+    CHECK(slurp(split / "snapshots" / snap) == slurp(out / "snapshots" / snap));
+  CHECK_THAT(slurp(split / "summary.json"), Contains("\"resumed\": true"));
+  // A finished run has nothing to resume; a changed scene refuses to resume.
+  const auto again = run_main({"run", "--resume", split.string(), "--no-progress"});
+  CHECK(again.status == 2);
+  CHECK_THAT(again.err, Contains("nothing to resume"));
+  const fs::path changed = dir.path() / "changed";
+  REQUIRE(
+      run_main({"run", file.string(), "--out", changed.string(), "--no-progress", "--no-figures", "--stop-at", "0.05"})
+          .status == 0);
+  dir.write("shear.toml", slurp(file) + "\n# edited\n");
+  const auto refused = run_main({"run", "--resume", changed.string(), "--no-progress"});
+  CHECK(refused.status == 2);
+  CHECK_THAT(refused.err, Contains("has changed since the run began"));
+}
+
+extern char** environ;
+
+TEST_CASE(
+    "An interface shear run killed with SIGKILL mid-shear resumes to the same outputs, to the byte; a truncated "
+    "checkpoint is refused",
+    "[cli][run][slow]") {
+  const TempDir dir;
+  const fs::path file = dir.write("shear.toml", tiny_shear());
+  // A checkpoint every 0.06 s, and a shear slow enough (about 4 s of wall time) to be killed in.
+  const std::string often = "interface_shear.checkpoint_minutes=0.001", slow = "interface_shear.shear_velocity=0.001";
+  const fs::path whole = dir.path() / "whole";
+  REQUIRE(run_main({"run", file.string(), "--out", whole.string(), "--no-progress", "--no-figures", "--set", often,
+                    "--set", slow})
+              .status == 0);
+
+  // The same run as a process of its own, killed (no chance to clean up) while it is shearing,
+  // after it has rewritten its checkpoint a few times since preparation ended.
+  const fs::path killed = dir.path() / "killed";
+  std::vector<std::string> argv{INTERPHASE_PROGRAM_PATH,
+                                "run",
+                                file.string(),
+                                "--out",
+                                killed.string(),
+                                "--no-progress",
+                                "--no-figures",
+                                "--set",
+                                often,
+                                "--set",
+                                slow,
+                                "--status-file",
+                                (killed / "status.json").string()};
+  std::vector<char*> args;
+  for (auto& a : argv) args.push_back(a.data());
+  args.push_back(nullptr);
+  pid_t pid = 0;
+  REQUIRE(posix_spawn(&pid, argv[0].c_str(), nullptr, nullptr, args.data(), environ) == 0);
+  bool shearing = false;
+  for (int i = 0; i < 6000 && !shearing; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    std::ifstream status(killed / "status.json");
+    std::string text((std::istreambuf_iterator<char>(status)), std::istreambuf_iterator<char>());
+    shearing = text.find("\"shearing\"") != std::string::npos;
+  }
+  REQUIRE(shearing);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // a quarter into the shear, many checkpoints on
+  ::kill(pid, SIGKILL);
+  int wait_status = 0;
+  REQUIRE(::waitpid(pid, &wait_status, 0) == pid);
+  REQUIRE(WIFSIGNALED(wait_status));
+  REQUIRE(fs::exists(killed / "checkpoint.bin"));
+  CHECK_FALSE(fs::exists(killed / "summary.json"));
+  // Killed part way: the rows written at its last checkpoint are fewer than the whole run's.
+  CHECK(slurp(killed / "series.csv").size() < slurp(whole / "series.csv").size());
+
+  // A truncated copy is refused, naming the file; the checkpoint itself is untouched.
+  const fs::path cut = dir.path() / "cut";
+  fs::create_directories(cut);
+  const std::string bytes = slurp(killed / "checkpoint.bin");
+  std::ofstream(cut / "checkpoint.bin", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  const auto truncated = run_main({"run", "--resume", cut.string(), "--no-progress"});
+  CHECK(truncated.status == 2);
+  CHECK_THAT(truncated.err, Contains((cut / "checkpoint.bin").string()));
+
+  const auto resumed = run_main({"run", "--resume", killed.string(), "--no-progress", "--no-figures"});
+  INFO(resumed.err);
+  REQUIRE(resumed.status == 0);
+  CHECK(slurp(killed / "series.csv") == slurp(whole / "series.csv"));
+  CHECK(slurp(killed / "columns.csv") == slurp(whole / "columns.csv"));
+  for (const char* snap : {"start.csv", "shear-0.10mm.csv", "shear-0.20mm.csv", "final.csv"})
+    CHECK(slurp(killed / "snapshots" / snap) == slurp(whole / "snapshots" / snap));
+}
