@@ -31,6 +31,7 @@ set(INTERPHASE_CLI_SOURCES
   cli/bands_command.cpp
   cli/band_outputs.cpp
   cli/sweep_file.cpp
+  cli/sweep_tables.cpp
   cli/sweep_command.cpp
 )
 

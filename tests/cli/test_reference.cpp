@@ -199,6 +199,7 @@ name = "n"
 title = "T"
 base = "base.toml"
 threads = 2
+replicates = 3
 
 [sweep.set]
 "interface_shear.shear_displacement" = 0.002

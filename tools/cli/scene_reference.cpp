@@ -343,6 +343,11 @@ std::vector<TableDoc> sweep_tables(const Sweep& w) {
             "The base scene file, relative to the sweep file."),
         key("threads", integer_t, integer(w.threads), "-", "[1, 4096]",
             "Threads per case (`interphase sweep --threads` overrides it)."),
+        key("replicates", integer_t, integer(w.replicates), "-", "[1, 100000]",
+            "Grain samples per case: each case runs with `interface_shear.sample.seed` = 1 to N, in directories "
+            "`NAME,seed=K`, and ensemble.csv gives each metric's mean, sd and 95 % interval over them "
+            "(`interphase sweep --replicates` overrides it). A sweep that gives the sample seed itself keeps 1: its "
+            "varied seeds are the replicates."),
         key("set", table_t, words("none"), "-", "scene keys",
             "Overrides for every case: scene keys (dotted, or as nested tables) and their values, as `--set` takes "
             "them."),

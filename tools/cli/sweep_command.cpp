@@ -31,6 +31,7 @@
 #include "shell_quote.hpp"
 #include "stop_request.hpp"
 #include "sweep_file.hpp"
+#include "sweep_tables.hpp"
 
 extern char** environ;
 
@@ -53,34 +54,24 @@ fs::path program_path() {
   return exe;
 }
 
-fs::path case_dir(const fs::path& out, const SweepCase& k) { return out / "cases" / k.name; }
-
-/// A JSON file a case's run writes (null until it has).
+/// A JSON file a run writes (null until it has).
 json read_json(const fs::path& file) { return try_read_json_file<json>(file); }
-
-/// Where a case stands, from the files its runs leave.
-enum class CaseState { fresh, interrupted, finished };
-CaseState state_of(const fs::path& dir) {
-  if (fs::exists(dir / "checkpoint.bin")) return CaseState::interrupted;
-  if (fs::exists(dir / "summary.json")) return CaseState::finished;
-  return CaseState::fresh;
-}
 
 /// What the case directory was started with (case.json), so that a rerun of an edited sweep
 /// into the same DIR cannot mix the runs of two settings.
-json case_record(const Sweep& sweep, const SweepCase& k) {
-  return {{"sweep", sweep.name}, {"base", sweep.base.string()}, {"overrides", k.overrides}};
+json case_record(const Sweep& sweep, const SweepRun& run) {
+  return {{"sweep", sweep.name}, {"base", sweep.base.string()}, {"overrides", run.overrides}};
 }
 
-void check_case_directories(const Sweep& sweep, const fs::path& out) {
-  for (const auto& k : sweep.cases) {
-    const fs::path record = case_dir(out, k) / "case.json";
+void check_case_directories(const Sweep& sweep, const std::vector<SweepRun>& runs, const fs::path& out) {
+  for (const auto& run : runs) {
+    const fs::path record = run_dir(out, run) / "case.json";
     if (!fs::exists(record)) continue;
     const json was = read_json(record);
-    if (was != case_record(sweep, k))
+    if (was != case_record(sweep, run))
       throw InputError(record.string() +
                        ": the case directory holds a run of other settings (base scene or overrides) than " +
-                       sweep.file.string() + " gives for case " + k.name + "; use another --out or remove it");
+                       sweep.file.string() + " gives for case " + run.name + "; use another --out or remove it");
   }
 }
 
@@ -91,19 +82,19 @@ struct Running {
   std::chrono::steady_clock::time_point started;
 };
 
-/// Starts `interphase run` for case k (fresh, or --resume from its checkpoint), its output
+/// Starts `interphase run` for run `index` (fresh, or --resume from its checkpoint), its output
 /// appended to run.log.
-Running launch(const Sweep& sweep, std::size_t index, const fs::path& out, int threads, const std::string& stop_at,
-               bool figures) {
-  const SweepCase& k = sweep.cases[index];
-  const fs::path dir = case_dir(out, k);
+Running launch(const Sweep& sweep, const std::vector<SweepRun>& runs, std::size_t index, const fs::path& out,
+               int threads, const std::string& stop_at, bool figures) {
+  const SweepRun& k = runs[index];
+  const fs::path dir = run_dir(out, k);
   fs::create_directories(dir);
   io::write_file_atomically(dir / "case.json", case_record(sweep, k).dump(2) + "\n");
   std::error_code ignored;
   fs::remove(dir / "failed.json", ignored);
   const std::string program = program_path().string();
   std::vector<std::string> argv{program, "run"};
-  if (state_of(dir) == CaseState::interrupted) {
+  if (state_of(dir) == RunState::interrupted) {
     argv.insert(argv.end(), {"--resume", dir.string()});
   } else {
     argv.insert(argv.end(), {sweep.base.string(), "--out", dir.string()});
@@ -158,39 +149,15 @@ struct CaseProgress {
   std::string note;
   double fraction = 0.0;
 };
-CaseProgress progress_of(const Sweep& sweep, const fs::path& out, const Running& r) {
-  const SweepCase& k = sweep.cases[r.index];
-  const auto s = read_run_status(case_dir(out, k) / "status.json");
+CaseProgress progress_of(const std::vector<SweepRun>& runs, const fs::path& out, const Running& r) {
+  const SweepRun& k = runs[r.index];
+  const auto s = read_run_status(run_dir(out, k) / "status.json");
   if (!s || s->stage == "preparing" || !(s->of_mm > 0.0)) return {k.name + " (preparing)", 0.0};
   return {k.name + " (" + mm_label(s->shear_mm) + " of " + mm_label(s->of_mm) + " mm)",
           std::min(1.0, s->shear_mm / s->of_mm)};
 }
 
-// ---- summary.csv ---------------------------------------------------------------------------
-
-/// A number for the CSV, empty for a missing or null value.
-std::string cell(const json& j) {
-  if (j.is_number()) {
-    std::string s;
-    io::append_number(s, j.get<double>());
-    return s;
-  }
-  if (j.is_string()) return j.get<std::string>();
-  return "";
-}
-
-const json& at_path(const json& j, std::string_view path) {
-  static const json null;
-  const json* at = find_key(j, path);
-  return at ? *at : null;
-}
-
-/// A TOML literal as a CSV cell: strings unquoted.
-std::string value_cell(const std::string& literal) {
-  if (literal.size() >= 2 && literal.front() == '"' && literal.back() == '"')
-    return literal.substr(1, literal.size() - 2);
-  return literal;
-}
+// ---- summary.csv, ensemble.csv -------------------------------------------------------------
 
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
@@ -199,91 +166,12 @@ std::string csv_field(const std::string& s) {
   return q + "\"";
 }
 
-/// "finished", "stopped at 2.00 mm", "running", "failed (exit 3)" or "not run".
-std::string status_of_case(const fs::path& dir) {
-  if (const json f = read_json(dir / "failed.json"); f.is_object())
-    return "failed (exit " + cell(f.value("exit_status", json())) + ")";
-  switch (state_of(dir)) {
-    case CaseState::finished:
-      return "finished";
-    case CaseState::interrupted: {
-      const auto s = read_run_status(dir / "status.json");
-      return s ? "stopped at " + mm_label(s->shear_mm) + " mm" : "stopped";
-    }
-    case CaseState::fresh:
-      break;
-  }
-  return fs::exists(dir / "run.log") ? "incomplete" : "not run";
-}
-
-/// DIR/summary.csv: one row per case, the varied keys, then what summary.json and bands.json
-/// say (empty cells where a case has not finished or a measure was not found).
-std::string summary_csv(const Sweep& sweep, const fs::path& out) {
-  struct Column {
-    const char* name;
-    const char* file;  // "summary" or "bands"
-    const char* path;  // dotted
-  };
-  static const std::vector<Column> columns{
-      {"wall_seconds", "summary", "wall_seconds"},
-      {"particles", "summary", "particles"},
-      {"porosity", "summary", "porosity"},
-      {"rt_d50", "summary", "roughness.rt_d50"},
-      {"r_max_d50", "summary", "roughness.r_max_d50"},
-      {"rn", "summary", "roughness.rn"},
-      {"first_peak_stress_ratio", "summary", "first_peak_stress_ratio"},
-      {"shear_displacement_at_first_peak_mm", "summary", "shear_displacement_at_first_peak_mm"},
-      {"peak_stress_ratio", "summary", "peak_stress_ratio"},
-      {"shear_displacement_at_peak_mm", "summary", "shear_displacement_at_peak_mm"},
-      {"residual_stress_ratio", "summary", "residual_stress_ratio"},
-      {"max_dilation_mm", "summary", "max_dilation_mm"},
-      {"max_inertial_number", "summary", "max_inertial_number"},
-      {"band_snapshot_mm", "bands", "shear_band_thickness_d50.snapshot_mm"},
-      {"band_thickness_profile_d50", "bands", "shear_band_thickness_d50.profile"},
-      {"band_thickness_strain_d50", "bands", "shear_band_thickness_d50.strain"},
-      {"s2_theta_deg", "bands", "orientations.S2.theta_deg"},
-      {"phi_p_deg", "bands", "theory.phi_p_deg"},
-      {"psi_p_deg", "bands", "theory.lower_half.psi_p_deg"},
-      {"beta_deg", "bands", "theory.lower_half.beta_deg"},
-      {"theta_C", "bands", "theory.lower_half.theta_C"},
-      {"theta_R", "bands", "theory.lower_half.theta_R"},
-      {"theta_V", "bands", "theory.lower_half.theta_V"},
-      {"theta_A", "bands", "theory.lower_half.theta_A"},
-  };
-  std::string csv = "case";
-  for (const auto& key : sweep.varied) {
-    csv += ',';
-    csv += csv_field(key);
-  }
-  csv += ",status";
-  for (const auto& c : columns) csv += std::string(",") + c.name;
-  csv += "\n";
-  for (const auto& k : sweep.cases) {
-    const fs::path dir = case_dir(out, k);
-    const std::string status = status_of_case(dir);
-    const bool finished = status == "finished";
-    const json summary = finished ? read_json(dir / "summary.json") : json();
-    const json bands = finished ? read_json(dir / "bands.json") : json();
-    csv += csv_field(k.name);
-    for (const auto& v : k.values) {
-      csv += ',';
-      csv += csv_field(value_cell(v));
-    }
-    csv += ',';
-    csv += csv_field(status);
-    for (const auto& c : columns) {
-      csv += ',';
-      csv += csv_field(cell(at_path(std::string_view(c.file) == "bands" ? bands : summary, c.path)));
-    }
-    csv += "\n";
-  }
-  return csv;
-}
-
-/// summary.csv and, unless told not to, the sweep's figures.
+/// summary.csv, ensemble.csv and, unless told not to, the sweep's figures.
 void collect(const Sweep& sweep, const fs::path& out, bool figures, std::ostream& report) {
-  io::write_file_atomically(out / "summary.csv", summary_csv(sweep, out));
-  report << "wrote " << (out / "summary.csv").string() << "\n";
+  const auto runs = read_run_results(sweep, out);
+  io::write_file_atomically(out / "summary.csv", summary_csv(sweep, runs));
+  io::write_file_atomically(out / "ensemble.csv", ensemble_csv(sweep, ensembles_of(sweep, runs)));
+  report << "wrote " << (out / "summary.csv").string() << " and " << (out / "ensemble.csv").string() << "\n";
   if (figures) run_plot_script("sweep.py", out, report);
 }
 
@@ -298,18 +186,18 @@ Sweep read_recorded_sweep(const fs::path& out) {
 
 // ---- Slurm ---------------------------------------------------------------------------------
 
-void emit_slurm(const Sweep& sweep, const fs::path& out, int threads, const std::string& stop_at,
-                std::ostream& report) {
+void emit_slurm(const Sweep& sweep, const std::vector<SweepRun>& runs, const fs::path& out, int threads,
+                const std::string& stop_at, std::ostream& report) {
   const fs::path dir = fs::absolute(out);
   const fs::path slurm = dir / "slurm";
   fs::create_directories(slurm);
   std::ostringstream s;
   s << "#!/bin/bash\n"
-    << "# Written by interphase sweep --emit slurm: one array task per case of " << sweep.file.string() << ".\n"
+    << "# Written by interphase sweep --emit slurm: one array task per run of " << sweep.file.string() << ".\n"
     << "# Submit with: sbatch " << (slurm / "sweep.sbatch").string() << "\n"
     << "# Afterwards: interphase sweep --collect " << dir.string() << "\n"
     << "#SBATCH --job-name=" << sweep.name << "\n"
-    << "#SBATCH --array=0-" << sweep.cases.size() - 1 << "\n"
+    << "#SBATCH --array=0-" << runs.size() - 1 << "\n"
     << "#SBATCH --cpus-per-task=" << threads << "\n"
     << "#SBATCH --ntasks=1\n"
     << "#SBATCH --output=" << (slurm / "%A_%a.out").string() << "\n";
@@ -319,15 +207,17 @@ void emit_slurm(const Sweep& sweep, const fs::path& out, int threads, const std:
   for (const auto& d : sweep.slurm.directives) s << "#SBATCH " << d << "\n";
   s << "set -euo pipefail\n"
     << "exec " << shell_quote(program_path().string()) << " sweep " << shell_quote(sweep.file.string()) << " --out "
-    << shell_quote(dir.string()) << " --case \"$SLURM_ARRAY_TASK_ID\" --threads \"${SLURM_CPUS_PER_TASK:-" << threads
-    << "}\" --no-progress" << (stop_at.empty() ? "" : " --stop-at " + shell_quote(stop_at)) << "\n";
+    << shell_quote(dir.string()) << " --replicates " << sweep.replicates
+    << " --case \"$SLURM_ARRAY_TASK_ID\" --threads \"${SLURM_CPUS_PER_TASK:-" << threads << "}\" --no-progress"
+    << (stop_at.empty() ? "" : " --stop-at " + shell_quote(stop_at)) << "\n";
   std::string cases;
-  for (std::size_t i = 0; i < sweep.cases.size(); ++i)
-    cases += std::to_string(i) + "," + csv_field(sweep.cases[i].name) + "\n";
-  io::write_file_atomically(slurm / "cases.csv", "task,case\n" + cases);
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    cases += std::to_string(i) + "," + csv_field(runs[i].name) + "," + std::to_string(runs[i].replicate) + "," +
+             std::to_string(runs[i].seed) + "\n";
+  io::write_file_atomically(slurm / "cases.csv", "task,case,replicate,seed\n" + cases);
   io::write_file_atomically(slurm / "sweep.sbatch", s.str());
   fs::permissions(slurm / "sweep.sbatch", fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add);
-  report << "wrote " << (slurm / "sweep.sbatch").string() << " (" << sweep.cases.size() << " array tasks, " << threads
+  report << "wrote " << (slurm / "sweep.sbatch").string() << " (" << runs.size() << " array tasks, " << threads
          << (threads == 1 ? " CPU" : " CPUs") << " each) and " << (slurm / "cases.csv").string() << "\n"
          << "submit with: sbatch " << (slurm / "sweep.sbatch").string() << "\n"
          << "then gather the results with: interphase sweep --collect " << dir.string() << "\n";
@@ -355,8 +245,13 @@ CLI::App* add_sweep_command(CLI::App& app, SweepArgs& args) {
   sweep->add_option("--stop-at", args.stop_at, "Stop every case at this shear displacement (mm), with a checkpoint")
       ->type_name("MM");
   sweep
+      ->add_option("--replicates", args.replicates,
+                   "Grain samples per case, seeds 1..N (default: the sweep file's replicates, else 1)")
+      ->check(CLI::Range(1, 100000));
+  sweep
       ->add_option("--case", args.case_index,
-                   "Run only case I (0-based, as $SLURM_ARRAY_TASK_ID) and return its exit status")
+                   "Run only run I (0-based, as $SLURM_ARRAY_TASK_ID; a case's replicates are consecutive) and "
+                   "return its exit status")
       ->check(CLI::NonNegativeNumber);
   sweep
       ->add_option("--emit", args.emit, "Write a job script instead of running: slurm (a job array, one task per case)")
@@ -389,35 +284,37 @@ int run_sweep(const SweepArgs& args, std::ostream& out) {
   std::string stop_at;
   if (!args.stop_at.empty())
     stop_at = std::to_string(positive_option_number("--stop-at", args.stop_at, "a shear displacement in mm"));
-  const Sweep sweep = load_sweep(args.sweep_file);
+  Sweep sweep = load_sweep(args.sweep_file);
+  if (args.replicates > 0) set_replicates(sweep, args.replicates, "--replicates");
+  const std::vector<SweepRun> runs = sweep_runs(sweep);
   const int threads = args.threads > 0 ? args.threads : sweep.threads;
-  if (args.case_index >= 0 && static_cast<std::size_t>(args.case_index) >= sweep.cases.size())
+  if (args.case_index >= 0 && static_cast<std::size_t>(args.case_index) >= runs.size())
     throw InputError("--case: " + std::to_string(args.case_index) + " is out of range: " + args.sweep_file + " has " +
-                     std::to_string(sweep.cases.size()) + " cases (0 to " + std::to_string(sweep.cases.size() - 1) +
-                     ")");
+                     std::to_string(runs.size()) + " runs (0 to " + std::to_string(runs.size() - 1) + ")");
   const fs::path dir = args.out_dir;
-  check_case_directories(sweep, dir);
+  check_case_directories(sweep, runs, dir);
   fs::create_directories(dir / "cases");
   io::write_file_atomically(dir / "sweep.json", sweep_json(sweep).dump(2) + "\n");
   if (args.emit == "slurm") {
-    emit_slurm(sweep, dir, threads, stop_at, out);
+    emit_slurm(sweep, runs, dir, threads, stop_at, out);
     return 0;
   }
 
-  // The queue: every case not yet finished (or the one asked for).
+  // The queue: every run not yet finished (or the one asked for).
   std::vector<std::size_t> queue;
   std::size_t already = 0;
-  for (std::size_t i = 0; i < sweep.cases.size(); ++i) {
+  for (std::size_t i = 0; i < runs.size(); ++i) {
     if (args.case_index >= 0 && i != static_cast<std::size_t>(args.case_index)) continue;
-    if (state_of(case_dir(dir, sweep.cases[i])) == CaseState::finished &&
-        !fs::exists(case_dir(dir, sweep.cases[i]) / "failed.json"))
+    if (state_of(run_dir(dir, runs[i])) == RunState::finished && !fs::exists(run_dir(dir, runs[i]) / "failed.json"))
       ++already;
     else
       queue.push_back(i);
   }
+  const std::string replicates =
+      sweep.replicates == 1 ? "" : " x " + std::to_string(sweep.replicates) + " grain samples";
   out << "sweep " << sweep.name << ": " << sweep.cases.size() << (sweep.cases.size() == 1 ? " case" : " cases")
-      << " in " << (dir / "cases").string() << ", " << already << " already finished, " << queue.size() << " to run, "
-      << args.jobs << " at a time, " << threads << (threads == 1 ? " thread" : " threads") << " each\n"
+      << replicates << " in " << (dir / "cases").string() << ", " << already << " already finished, " << queue.size()
+      << " to run, " << args.jobs << " at a time, " << threads << (threads == 1 ? " thread" : " threads") << " each\n"
       << std::flush;
 
   const StopRequest interrupt;
@@ -430,7 +327,7 @@ int run_sweep(const SweepArgs& args, std::ostream& out) {
   bool forwarded = false;
   while (next < queue.size() || !running.empty()) {
     while (!interrupt.requested() && next < queue.size() && running.size() < static_cast<std::size_t>(args.jobs))
-      running.push_back(launch(sweep, queue[next++], dir, threads, stop_at, figures));
+      running.push_back(launch(sweep, runs, queue[next++], dir, threads, stop_at, figures));
     if (interrupt.requested() && !forwarded) {
       for (const auto& r : running) ::kill(r.pid, SIGTERM);  // each writes its checkpoint and stops
       forwarded = true;
@@ -444,8 +341,8 @@ int run_sweep(const SweepArgs& args, std::ostream& out) {
         continue;
       }
       const int code = exit_status_of(status);
-      const SweepCase& k = sweep.cases[it->index];
-      const fs::path cdir = case_dir(dir, k);
+      const SweepRun& k = runs[it->index];
+      const fs::path cdir = run_dir(dir, k);
       exits[it->index] = code;
       ++done;
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - it->started).count();
@@ -457,7 +354,7 @@ int run_sweep(const SweepArgs& args, std::ostream& out) {
                   << static_cast<long>(seconds) << " s; the end of " << (cdir / "run.log").string() << ":\n"
                   << tail_of(cdir / "run.log", 8);
       } else {
-        out << "case " << k.name << ": " << status_of_case(cdir) << " (" << static_cast<long>(seconds) << " s)\n"
+        out << "case " << k.name << ": " << status_of_run(cdir) << " (" << static_cast<long>(seconds) << " s)\n"
             << std::flush;
       }
       it = running.erase(it);
@@ -465,12 +362,12 @@ int run_sweep(const SweepArgs& args, std::ostream& out) {
     double fraction = static_cast<double>(done);
     std::string notes;
     for (const auto& r : running) {
-      const CaseProgress p = progress_of(sweep, dir, r);
+      const CaseProgress p = progress_of(runs, dir, r);
       fraction += p.fraction;
       notes += " " + p.note;
     }
     progress.report(total > 0.0 ? fraction / total : 1.0, [&] {
-      return std::to_string(done) + " of " + std::to_string(queue.size()) + " cases done" +
+      return std::to_string(done) + " of " + std::to_string(queue.size()) + " runs done" +
              (notes.empty() ? "" : ", running:" + notes);
     });
   }

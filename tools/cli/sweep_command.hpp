@@ -16,6 +16,7 @@ struct SweepArgs {
   std::string out_dir = "sweep";
   int jobs = 1;
   int threads = 0;      ///< per case; 0: the sweep file's `threads`
+  int replicates = 0;   ///< grain samples per case; 0: the sweep file's `replicates`
   std::string stop_at;  ///< mm: stop every case there (with a checkpoint); empty: run to the end
   int case_index = -1;  ///< run this case only (0-based, as SLURM_ARRAY_TASK_ID)
   std::string emit;     ///< "slurm": write the job-array script instead of running
@@ -24,17 +25,18 @@ struct SweepArgs {
   bool no_progress = false, no_figures = false;
 };
 
-/// Adds `sweep SWEEP.toml [--out DIR] [--jobs N] [--threads T] [--stop-at MM] [--case I]
+/// Adds `sweep SWEEP.toml [--out DIR] [--jobs N] [--threads T] [--replicates N] [--stop-at MM] [--case I]
 /// [--emit slurm] [--no-progress] [--no-figures]`, `sweep --collect DIR` and `sweep --report DIR`
 /// (every sweep in DIR's subdirectories collected, then DIR/REPRODUCTION.md written by
 /// tools/plot/reproduction.py: the paper's findings beside the engine's).
 CLI::App* add_sweep_command(CLI::App& app, SweepArgs& args);
 
-/// Runs the sweep. Each case runs in DIR/cases/NAME/ (`interphase run` with the case's --set
-/// overrides, its output in run.log, its progress in status.json), `jobs` at a time; a case
-/// already finished is skipped, one with a checkpoint is resumed, one that failed is retried.
-/// DIR/sweep.json records the cases; a case directory that holds a run of other overrides
-/// is refused before anything starts. Then DIR/summary.csv (one row per case) and, unless
+/// Runs the sweep. Each run (a case on one grain sample: sweep_runs) runs in DIR/cases/NAME/
+/// (`interphase run` with its --set overrides, its output in run.log, its progress in
+/// status.json), `jobs` at a time; a run already finished is skipped, one with a checkpoint is
+/// resumed, one that failed is retried. DIR/sweep.json records the cases; a run directory that
+/// holds a run of other overrides is refused before anything starts. Then DIR/summary.csv (one
+/// row per run), DIR/ensemble.csv (one row per case, sweep_tables.hpp) and, unless
 /// --no-figures, DIR/figures/sweep-*.png. SIGINT/SIGTERM stop the running cases at their next
 /// checkpoint (exit status 130; running the sweep again continues). Returns 0 when every
 /// case finished (or stopped at --stop-at), 3 if a case was unstable, 1 if one failed

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <optional>
 #include <set>
 #include <string_view>
 
@@ -20,7 +21,8 @@ namespace fs = std::filesystem;
 using namespace schema;
 
 constexpr std::array<std::string_view, 1> sweep_top_keys{"sweep"};
-constexpr std::array<std::string_view, 7> sweep_keys{"name", "title", "base", "threads", "set", "vary", "slurm"};
+constexpr std::array<std::string_view, 8> sweep_keys{"name",       "title", "base", "threads",
+                                                     "replicates", "set",   "vary", "slurm"};
 constexpr std::array<std::string_view, 4> slurm_keys{"partition", "time", "account", "directives"};
 constexpr std::array<std::string_view, 4> range_keys{"from", "to", "step", "count"};
 constexpr std::size_t max_cases = 100000;
@@ -166,7 +168,78 @@ std::vector<std::string> short_names(const std::vector<std::string>& keys) {
 
 std::string override_of(const std::string& key, const std::string& literal) { return key + "=" + literal; }
 
+constexpr int max_replicates = 100000;
+
+/// Why the sweep cannot take several replicates, if it cannot: it gives the sample seed itself.
+std::optional<std::string> replicates_conflict(const Sweep& sweep) {
+  const std::string key(sample_seed_key);
+  if (std::find(sweep.varied.begin(), sweep.varied.end(), key) != sweep.varied.end())
+    return "the sweep varies " + key +
+           " itself, so its seeds are its replicates (ensemble.csv groups them); "
+           "leave replicates at 1";
+  for (const auto& k : sweep.cases)
+    for (const auto& o : k.overrides)
+      if (o.starts_with(key + "="))
+        return "[sweep.set] gives " + key +
+               ", which would make every replicate the same grain sample; "
+               "remove it (replicates take the seeds 1 to N)";
+  return std::nullopt;
+}
+
 }  // namespace
+
+void set_replicates(Sweep& sweep, int replicates, const std::string& where) {
+  if (replicates < 1 || replicates > max_replicates)
+    throw InputError(where + ": must be in [1, " + std::to_string(max_replicates) + "], got " +
+                     std::to_string(replicates));
+  if (replicates > 1)
+    if (const auto why = replicates_conflict(sweep)) throw InputError(where + ": " + *why);
+  if (static_cast<std::size_t>(replicates) * sweep.cases.size() > max_cases)
+    throw InputError(where + ": " + std::to_string(replicates) + " replicates of " +
+                     std::to_string(sweep.cases.size()) + " cases would be more than " + std::to_string(max_cases) +
+                     " runs");
+  sweep.replicates = replicates;
+}
+
+std::vector<SweepRun> sweep_runs(const Sweep& sweep) {
+  const std::string seed_key(sample_seed_key);
+  const auto seed_at = std::find(sweep.varied.begin(), sweep.varied.end(), seed_key);
+  std::map<std::string, int> members;  // runs so far in each ensemble
+  std::vector<SweepRun> runs;
+  for (std::size_t i = 0; i < sweep.cases.size(); ++i) {
+    const SweepCase& k = sweep.cases[i];
+    std::string ensemble = k.name;
+    if (seed_at != sweep.varied.end()) {
+      // The case's name without its seed component: the other keys' values (a name has one
+      // comma-free component per varied key, label_of).
+      ensemble.clear();
+      std::size_t start = 0;
+      for (const auto& key : sweep.varied) {
+        const std::size_t end = std::min(k.name.find(',', start), k.name.size());
+        if (key != seed_key) ensemble += (ensemble.empty() ? "" : ",") + k.name.substr(start, end - start);
+        start = end + 1;
+      }
+      if (ensemble.empty()) ensemble = "base";
+    }
+    for (int r = 1; r <= sweep.replicates; ++r) {
+      SweepRun run;
+      run.case_index = i;
+      run.ensemble = ensemble;
+      run.replicate = ++members[ensemble];
+      run.overrides = k.overrides;
+      if (sweep.replicates > 1) {
+        run.seed = r;
+        run.name = k.name == "base" ? "seed=" + std::to_string(r) : k.name + ",seed=" + std::to_string(r);
+        run.overrides.push_back(override_of(seed_key, std::to_string(r)));
+      } else {
+        run.seed = k.sample_seed;
+        run.name = k.name;
+      }
+      runs.push_back(std::move(run));
+    }
+  }
+  return runs;
+}
 
 Sweep load_sweep(const fs::path& file) {
   const Ctx c{file, file.string()};
@@ -185,6 +258,7 @@ Sweep load_sweep(const fs::path& file) {
   const std::string base = s.req("base", s.str());
   sweep.base = (sweep.file.parent_path() / base).lexically_normal();
   sweep.threads = static_cast<int>(s.opt("threads", s.integer({1, 4096})).value_or(1));
+  const int replicates = static_cast<int>(s.opt("replicates", s.integer({1, max_replicates})).value_or(1));
 
   const Table slurm = s.table("slurm", slurm_keys);
   sweep.slurm.partition = slurm.opt("partition", slurm.str()).value_or("");
@@ -263,11 +337,15 @@ Sweep load_sweep(const fs::path& file) {
       const scene::SceneSpec spec = load_scene(sweep.base, k.overrides);
       if (!spec.interface_shear)
         throw InputError(sweep.base.string() + ": not an interface shear scene (no [interface_shear] table)");
+      sweep.cases[i].sample_seed = static_cast<std::int64_t>(spec.interface_shear->seed);
     } catch (const InputError& e) {
       const toml::node* at_node = sweep.varied.empty() ? s.get("base") : s.get("vary");
       c.fail(at_node != nullptr ? at_node : s.get("base"), "case " + k.name, e.what());
     }
   }
+  if (replicates > 1)
+    if (const auto why = replicates_conflict(sweep)) c.fail(s.get("replicates"), s.path("replicates"), *why);
+  set_replicates(sweep, replicates, file.string() + ": " + s.path("replicates"));
   return sweep;
 }
 
@@ -282,12 +360,14 @@ std::map<std::string, std::vector<std::string_view>> sweep_known_keys() {
 nlohmann::json sweep_json(const Sweep& sweep) {
   nlohmann::json cases = nlohmann::json::array();
   for (const auto& k : sweep.cases)
-    cases.push_back({{"name", k.name}, {"values", k.values}, {"overrides", k.overrides}});
+    cases.push_back(
+        {{"name", k.name}, {"values", k.values}, {"overrides", k.overrides}, {"sample_seed", k.sample_seed}});
   return {{"sweep_file", sweep.file.string()},
           {"base", sweep.base.string()},
           {"name", sweep.name},
           {"title", sweep.title},
           {"threads", sweep.threads},
+          {"replicates", sweep.replicates},
           {"varied", sweep.varied},
           {"slurm",
            {{"partition", sweep.slurm.partition},
@@ -305,13 +385,14 @@ Sweep sweep_from_json(const nlohmann::json& j, const std::string& where) {
     s.name = j.at("name").get<std::string>();
     s.title = j.at("title").get<std::string>();
     s.threads = j.at("threads").get<int>();
+    s.replicates = j.value("replicates", 1);  // records of sweeps before replicates have one
     s.varied = j.at("varied").get<std::vector<std::string>>();
     const auto& slurm = j.at("slurm");
     s.slurm = {slurm.at("partition").get<std::string>(), slurm.at("time").get<std::string>(),
                slurm.at("account").get<std::string>(), slurm.at("directives").get<std::vector<std::string>>()};
     for (const auto& k : j.at("cases"))
       s.cases.push_back({k.at("name").get<std::string>(), k.at("values").get<std::vector<std::string>>(),
-                         k.at("overrides").get<std::vector<std::string>>()});
+                         k.at("overrides").get<std::vector<std::string>>(), k.value("sample_seed", std::int64_t{1})});
     return s;
   } catch (const nlohmann::json::exception& e) {
     throw InputError(where + ": not a sweep record written by interphase sweep: " + e.what());

@@ -1,0 +1,225 @@
+// See sweep_tables.hpp.
+#include "sweep_tables.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <map>
+#include <string_view>
+
+#include "interphase/core/io/snapshot.hpp"
+#include "json_file.hpp"
+#include "run_layout.hpp"
+#include "run_status.hpp"
+
+namespace interphase::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+json read_json(const fs::path& file) { return try_read_json_file<json>(file); }
+
+/// Where each metric comes from: the run's summary.json or bands.json, at a dotted path.
+struct MetricSource {
+  const char* name;
+  const char* file;  // "summary" or "bands"
+  const char* path;
+};
+
+const std::vector<MetricSource>& metric_sources() {
+  static const std::vector<MetricSource> sources{
+      {"wall_seconds", "summary", "wall_seconds"},
+      {"particles", "summary", "particles"},
+      {"porosity", "summary", "porosity"},
+      {"rt_d50", "summary", "roughness.rt_d50"},
+      {"r_max_d50", "summary", "roughness.r_max_d50"},
+      {"rn", "summary", "roughness.rn"},
+      {"first_peak_stress_ratio", "summary", "first_peak_stress_ratio"},
+      {"shear_displacement_at_first_peak_mm", "summary", "shear_displacement_at_first_peak_mm"},
+      {"peak_stress_ratio", "summary", "peak_stress_ratio"},
+      {"shear_displacement_at_peak_mm", "summary", "shear_displacement_at_peak_mm"},
+      {"residual_stress_ratio", "summary", "residual_stress_ratio"},
+      {"max_dilation_mm", "summary", "max_dilation_mm"},
+      {"max_inertial_number", "summary", "max_inertial_number"},
+      {"onset_of_nonlinearity_mm", "summary", "onset_of_nonlinearity_mm"},
+      {"band_snapshot_mm", "bands", "shear_band_thickness_d50.snapshot_mm"},
+      {"band_thickness_profile_d50", "bands", "shear_band_thickness_d50.profile"},
+      {"band_thickness_strain_d50", "bands", "shear_band_thickness_d50.strain"},
+      {"s2_theta_deg", "bands", "orientations.S2.theta_deg"},
+      {"phi_p_deg", "bands", "theory.phi_p_deg"},
+      {"psi_p_deg", "bands", "theory.lower_half.psi_p_deg"},
+      {"beta_deg", "bands", "theory.lower_half.beta_deg"},
+      {"theta_C", "bands", "theory.lower_half.theta_C"},
+      {"theta_R", "bands", "theory.lower_half.theta_R"},
+      {"theta_V", "bands", "theory.lower_half.theta_V"},
+      {"theta_A", "bands", "theory.lower_half.theta_A"},
+  };
+  return sources;
+}
+
+std::optional<double> number_at(const json& j, std::string_view path) {
+  const json* at = find_key(j, path);
+  if (at == nullptr || !at->is_number()) return std::nullopt;
+  return at->get<double>();
+}
+
+std::string number_cell(std::optional<double> v) {
+  std::string s;
+  if (v) io::append_number(s, *v);
+  return s;
+}
+
+/// A TOML literal as a CSV cell: strings unquoted.
+std::string value_cell(const std::string& literal) {
+  if (literal.size() >= 2 && literal.front() == '"' && literal.back() == '"')
+    return literal.substr(1, literal.size() - 2);
+  return literal;
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (const char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+/// Appends ",cell" to a CSV line.
+void add_cell(std::string& line, std::string_view cell) {
+  line += ',';
+  line += cell;
+}
+
+/// The positions in Sweep::varied of the keys an ensemble is named by.
+std::vector<std::size_t> ensemble_key_positions(const Sweep& sweep) {
+  std::vector<std::size_t> at;
+  for (std::size_t v = 0; v < sweep.varied.size(); ++v)
+    if (sweep.varied[v] != sample_seed_key) at.push_back(v);
+  return at;
+}
+
+}  // namespace
+
+fs::path run_dir(const fs::path& out, const SweepRun& run) { return out / "cases" / run.name; }
+
+RunState state_of(const fs::path& dir) {
+  if (fs::exists(dir / "checkpoint.bin")) return RunState::interrupted;
+  if (fs::exists(dir / "summary.json")) return RunState::finished;
+  return RunState::fresh;
+}
+
+std::string status_of_run(const fs::path& dir) {
+  if (const json f = read_json(dir / "failed.json"); f.is_object()) {
+    const json code = f.value("exit_status", json());
+    return "failed (exit " + (code.is_number() ? std::to_string(code.get<int>()) : std::string("?")) + ")";
+  }
+  switch (state_of(dir)) {
+    case RunState::finished:
+      return "finished";
+    case RunState::interrupted: {
+      const auto s = read_run_status(dir / "status.json");
+      return s ? "stopped at " + mm_label(s->shear_mm) + " mm" : "stopped";
+    }
+    case RunState::fresh:
+      break;
+  }
+  return fs::exists(dir / "run.log") ? "incomplete" : "not run";
+}
+
+const std::vector<std::string>& sweep_metric_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const auto& m : metric_sources()) n.emplace_back(m.name);
+    return n;
+  }();
+  return names;
+}
+
+std::vector<RunResult> read_run_results(const Sweep& sweep, const fs::path& out) {
+  std::vector<RunResult> results;
+  for (const auto& run : sweep_runs(sweep)) {
+    RunResult r{run, status_of_run(run_dir(out, run)), {}};
+    const json summary = r.finished() ? read_json(run_dir(out, run) / "summary.json") : json();
+    const json bands = r.finished() ? read_json(run_dir(out, run) / "bands.json") : json();
+    for (const auto& m : metric_sources())
+      r.metrics.push_back(number_at(std::string_view(m.file) == "bands" ? bands : summary, m.path));
+    results.push_back(std::move(r));
+  }
+  return results;
+}
+
+std::vector<std::string> ensemble_keys(const Sweep& sweep) {
+  std::vector<std::string> keys;
+  for (const std::size_t v : ensemble_key_positions(sweep)) keys.push_back(sweep.varied[v]);
+  return keys;
+}
+
+std::vector<EnsembleResult> ensembles_of(const Sweep& sweep, const std::vector<RunResult>& runs) {
+  const auto positions = ensemble_key_positions(sweep);
+  std::vector<EnsembleResult> ensembles;
+  std::map<std::string, std::vector<const RunResult*>> members;
+  for (const auto& r : runs) {
+    auto& list = members[r.run.ensemble];
+    if (list.empty()) {
+      EnsembleResult e;
+      e.name = r.run.ensemble;
+      for (const std::size_t v : positions) e.values.push_back(sweep.cases[r.run.case_index].values[v]);
+      ensembles.push_back(std::move(e));
+    }
+    list.push_back(&r);
+  }
+  for (auto& e : ensembles) {
+    const auto& list = members[e.name];
+    e.finished =
+        static_cast<std::size_t>(std::count_if(list.begin(), list.end(), [](auto* r) { return r->finished(); }));
+    for (std::size_t m = 0; m < metric_sources().size(); ++m) {
+      std::vector<double> values;
+      for (const auto* r : list)
+        if (r->finished() && r->metrics[m]) values.push_back(*r->metrics[m]);
+      e.metrics.push_back(analysis::summarize(values));
+    }
+  }
+  return ensembles;
+}
+
+std::string summary_csv(const Sweep& sweep, const std::vector<RunResult>& runs) {
+  std::string csv = "case";
+  for (const auto& key : sweep.varied) add_cell(csv, csv_field(key));
+  for (const char* name : {"replicate", "seed", "status"}) add_cell(csv, name);
+  for (const auto& name : sweep_metric_names()) add_cell(csv, name);
+  csv += '\n';
+  for (const auto& r : runs) {
+    csv += csv_field(r.run.name);
+    for (const auto& v : sweep.cases[r.run.case_index].values) add_cell(csv, csv_field(value_cell(v)));
+    add_cell(csv, std::to_string(r.run.replicate));
+    add_cell(csv, std::to_string(r.run.seed));
+    add_cell(csv, csv_field(r.status));
+    for (const auto& m : r.metrics) add_cell(csv, number_cell(m));
+    csv += '\n';
+  }
+  return csv;
+}
+
+std::string ensemble_csv(const Sweep& sweep, const std::vector<EnsembleResult>& ensembles) {
+  std::string csv = "case";
+  for (const auto& key : ensemble_keys(sweep)) add_cell(csv, csv_field(key));
+  add_cell(csv, "n");
+  for (const auto& name : sweep_metric_names())
+    for (const char* suffix : {"_mean", "_sd", "_ci95", "_n"}) add_cell(csv, name + suffix);
+  csv += '\n';
+  for (const auto& e : ensembles) {
+    csv += csv_field(e.name);
+    for (const auto& v : e.values) add_cell(csv, csv_field(value_cell(v)));
+    add_cell(csv, std::to_string(e.finished));
+    for (const auto& m : e.metrics) {
+      add_cell(csv, number_cell(m.n > 0 ? std::optional<double>(m.mean) : std::nullopt));
+      add_cell(csv, number_cell(m.sd));
+      add_cell(csv, number_cell(m.ci95));
+      add_cell(csv, std::to_string(m.n));
+    }
+    csv += '\n';
+  }
+  return csv;
+}
+
+}  // namespace interphase::cli
