@@ -13,6 +13,10 @@
 //   - The thickness is read after the peak, when the band has formed: at the first snapshot at
 //     or beyond twice the peak displacement (the paper's 2 mm for a peak at 1 mm, Figure 3.8),
 //     else the last; or at the snapshot the caller names.
+//   - The measures side by side (band_measures.hpp) are read at the paper's stages: the
+//     column's at 2 mm of shear, where Figures 3.8 and 3.12 show column 9 (else at the
+//     thickness snapshot), the strain field's at steady state, the last snapshot, where
+//     Figure 3.10 shows the band.
 //   - The theory inputs (psi_p, beta) come from the small-strain increment between the two
 //     snapshots that bracket the peak (the first at or beyond it and the one before, or the
 //     start of shearing), over the configuration at the first of them: the mobilised values
@@ -32,6 +36,7 @@
 #include <utility>
 #include <vector>
 
+#include "band_measures.hpp"
 #include "interphase/core/io/snapshot_data.hpp"
 #include "interphase/core/strain/strain.hpp"
 #include "shear_band.hpp"
@@ -41,6 +46,10 @@ namespace interphase::analysis {
 /// Snapshots are labelled by their shear displacement in mm to two decimals ("0.50"): two
 /// displacements closer than this are the same snapshot.
 inline constexpr double same_snapshot_mm = 0.005;
+
+/// The paper's stage for the column profiles: Figures 3.8 and 3.12 show column 9 at 2 mm of
+/// shear. (Its strain band, Figure 3.10, is at steady state: the last snapshot.)
+inline constexpr double paper_column_stage_mm = 2.0;
 
 /// One row of the run's particle column table (columns.csv): a particle of a column at a
 /// snapshot, lengths in mm.
@@ -82,6 +91,7 @@ struct BandStudyOptions {
   double spacing_d50 = 1.0;            ///< strain grid spacing and column bin width, in D50
   std::optional<double> thickness_mm;  ///< the snapshot for the thickness; empty: the rule above
   BandOptions thresholds;              ///< shear_band.hpp's thresholds
+  BandMeasureOptions measures;         ///< band_measures.hpp's
 };
 
 /// Which of the record's peaks the study used.
@@ -95,6 +105,7 @@ struct SnapshotBands {
   strain::StrainField nearest, osullivan;  ///< Green strain from the start of shearing, both methods
   ColumnBand column;
   StrainBand strain;
+  BandMeasures measures;  ///< band_measures.hpp's, on this snapshot's column and strain field
   Mound mound;
   BandAxis s2;
   RuptureBand left, right;
@@ -128,6 +139,9 @@ struct BandStudy {
   std::optional<Fields> final;    ///< the total strain to the end of the run
   std::size_t at_peak = 0;        ///< the snapshot of the mound and the orientations
   std::size_t for_thickness = 0;  ///< the snapshot of the thickness
+  std::size_t column_stage = 0;   ///< the paper's stage for the column measures: 2 mm, else for_thickness
+  std::size_t strain_stage = 0;   ///< the paper's stage for the strain measures: steady state, the last snapshot
+  double valley_depth_d50 = 0.0;  ///< the asperity tips' height above the lowest valley
   double increment_from_mm = 0.0, increment_to_mm = 0.0;
   strain::StrainField increment;  ///< small strain between the snapshots bracketing the peak
   double phi_deg = 0.0;           ///< phi_p
@@ -136,6 +150,8 @@ struct BandStudy {
 
   [[nodiscard]] const SnapshotBands& peak() const { return snapshots.at(at_peak); }
   [[nodiscard]] const SnapshotBands& thickness() const { return snapshots.at(for_thickness); }
+  [[nodiscard]] const SnapshotBands& column_measures() const { return snapshots.at(column_stage); }
+  [[nodiscard]] const SnapshotBands& strain_measures() const { return snapshots.at(strain_stage); }
 };
 
 /// The index of the snapshot nearest `u_mm` (the first of equals).
@@ -236,6 +252,14 @@ namespace detail {
         break;
       }
   }
+  out.column_stage = snapshot_at(snaps, paper_column_stage_mm).value_or(out.for_thickness);
+  out.strain_stage = snaps.size() - 1;
+  if (!record.surface.empty()) {
+    double valley = record.surface.front()[1];
+    for (const auto& q : record.surface)
+      if (q[0] >= frame.rough_x0 && q[0] <= frame.rough_x1) valley = std::min(valley, q[1]);
+    out.valley_depth_d50 = std::max(0.0, (frame.surface_top - valley) / frame.d50);
+  }
   std::size_t hi = snaps.size() - 1;
   for (std::size_t k = 0; k < snaps.size(); ++k)
     if (snaps[k].u_mm >= out.peak_mm - same_snapshot_mm) {
@@ -272,6 +296,7 @@ namespace detail {
       b.column.edges.reason =
           "columns.csv has no rows for column " + std::to_string(options.column) + " at " + s.label + " mm";
     b.strain = strain_band(b.nearest, frame, o);
+    b.measures = band_measures(b.column.bins, b.nearest, frame, out.valley_depth_d50, options.measures, o);
     b.mound = mound_of(b.nearest, b.strain, frame, o);
     b.s2 = s2_orientation(b.nearest, b.strain, frame, o);
     b.left = rupture_orientation(b.nearest, b.strain, frame, SurfaceEnd::left, o);

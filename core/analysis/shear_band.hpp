@@ -401,11 +401,11 @@ struct StrainBand {
 };
 
 /// The band of a strain field (measure (b)): gamma_max averaged along each grid row over the
-/// inside points with rough_x0 <= x <= rough_x1 (masked points excluded), rows without such
-/// points left out, then the rule at the top of this header. The field's grid lies over the
-/// configuration `frame` describes (the start of shearing).
-[[nodiscard]] inline StrainBand strain_band(const strain::StrainField& f, const BandFrame& frame,
-                                            const BandOptions& o = {}) {
+/// inside points with x0 <= x <= x1 (masked points excluded), rows without such points left
+/// out, then the rule at the top of this header. The field's grid lies over the configuration
+/// `frame` describes (the start of shearing).
+[[nodiscard]] inline StrainBand strain_band(const strain::StrainField& f, const BandFrame& frame, const BandOptions& o,
+                                            double x0, double x1) {
   StrainBand out;
   const strain::Grid& g = f.grid;
   std::vector<ProfileSample> s;
@@ -415,7 +415,7 @@ struct StrainBand {
     for (std::int32_t i = 0; i < g.nx; ++i) {
       const std::size_t k = g.index(i, j);
       const double x = g.x(i);
-      if (!f.inside[k] || x < frame.rough_x0 || x > frame.rough_x1) continue;
+      if (!f.inside[k] || x < x0 || x > x1) continue;
       const double gamma = strain::max_shear(f.strain[k]);
       if (!std::isfinite(gamma)) continue;
       sum += gamma, ++n;
@@ -437,6 +437,12 @@ struct StrainBand {
         "no shear: the band's gamma_max " + detail::text(band_value) + " is below " + detail::text(o.min_strain);
   }
   return out;
+}
+
+/// The band of a strain field over the whole rough section.
+[[nodiscard]] inline StrainBand strain_band(const strain::StrainField& f, const BandFrame& frame,
+                                            const BandOptions& o = {}) {
+  return strain_band(f, frame, o, frame.rough_x0, frame.rough_x1);
 }
 
 // ---- Thresholded regions ------------------------------------------------------------------------

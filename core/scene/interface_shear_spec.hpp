@@ -70,7 +70,7 @@ struct InterfaceShearSpec {
   double target_inertial_number = 5.0e-4;
   double quasi_static_limit = 1.0e-3;
   double shear_displacement = 6.3e-3;
-  std::vector<double> snapshot_displacements{0.5e-3, 0.7e-3, 1.0e-3, 2.0e-3, 6.3e-3};
+  std::vector<double> snapshot_displacements{0.5e-3, 0.7e-3, 1.0e-3, 1.5e-3, 2.0e-3, 2.5e-3, 3.0e-3, 4.0e-3, 6.3e-3};
   int columns = 16;
   double column_width_d50 = 2.0;
   // Numerics.

@@ -51,6 +51,7 @@ set(test_unit_sources
     io/test_grid_writer.cpp
     io/test_snapshot_reader.cpp
     analysis/test_band_orientation.cpp
+    analysis/test_band_measures.cpp
     analysis/test_band_study.cpp
     analysis/test_ensemble_statistics.cpp
     analysis/test_shear_band.cpp

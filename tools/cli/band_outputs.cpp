@@ -63,6 +63,49 @@ json strain_json(const an::StrainBand& s) {
   return j;
 }
 
+json height_json(const an::BandHeight& h) {
+  json j;
+  j["found"] = h.found;
+  if (!h.found) j["reason"] = h.reason;
+  j["thickness_d50"] = number_or_null(h.z_d50);
+  return j;
+}
+
+/// The column's measures side by side (band_measures.hpp), heights from the tips.
+json column_measures_json(const an::ColumnBand& c, const an::BandMeasures& m) {
+  json j;
+  j["half_maximum"] = height_json({c.found(), c.thickness_d50(), c.edges.reason});
+  j["surface_excess"] = number_or_null(m.surface_excess);
+  j["decay_10"] = height_json(m.decay_10);
+  j["decay_05"] = height_json(m.decay_05);
+  j["tanh"] = height_json(m.tanh.thickness);
+  j["tanh"]["w_d50"] = number_or_null(m.tanh.w_d50);
+  j["tanh"]["amplitude"] = number_or_null(m.tanh.amplitude);
+  j["tanh"]["far_slope_per_d50"] = number_or_null(m.tanh.far_slope);
+  j["tanh"]["rms"] = number_or_null(m.tanh.rms);
+  j["knee"] = height_json(m.knee.knee);
+  j["knee"]["band_slope_per_d50"] = number_or_null(m.knee.band_slope);
+  j["knee"]["upper_slope_per_d50"] = number_or_null(m.knee.upper_slope);
+  j["knee"]["rms"] = number_or_null(m.knee.rms);
+  return j;
+}
+
+/// The strain field's measures side by side, heights from the tips.
+json strain_measures_json(const an::StrainBand& s, const an::BandMeasures& m) {
+  json j;
+  j["half_maximum"] = height_json({s.found(), s.thickness_d50(), s.edges.reason});
+  const an::StripBands& st = m.strips;
+  j["strips"] = {{"count", st.strips},
+                 {"found", st.found},
+                 {"max_d50", number_or_null(st.max_d50)},
+                 {"p90_d50", number_or_null(st.p90_d50)},
+                 {"median_d50", number_or_null(st.median_d50)}};
+  json each = json::array();
+  for (std::size_t k = 0; k < st.x_d50.size(); ++k) each.push_back({st.x_d50[k], number_or_null(st.thickness_d50[k])});
+  j["strips"]["x_d50_thickness_d50"] = each;
+  return j;
+}
+
 json mound_json(const an::Mound& m, const an::BandFrame& f) {
   json j;
   j["found"] = m.found;
@@ -248,7 +291,16 @@ void write_band_study(const fs::path& dir, const an::BandStudy& study, json summ
        "largest "
        "zone above S2 in the end third at the window's half maximum"},
       {"theory",
-       "phi_p = atan(peak stress ratio); psi_p, beta (from -x) of the mean small-strain increment over each region"}};
+       "phi_p = atan(peak stress ratio); psi_p, beta (from -x) of the mean small-strain increment over each region"},
+      {"band_measures",
+       "heights from the asperity tips (add valley_depth_d50 for the valleys). Column, at 2 mm of shear (Figures 3.8, "
+       "3.12): half_maximum as profile_thickness; decay_10 / decay_05 where v minus the far field's line (least "
+       "squares "
+       "over the upper half) falls to 10 % / 5 % of its value at the surface; tanh: atanh(0.9) w of the fit v = a + b "
+       "z "
+       "+ A (1 - tanh(z / w)); knee: of a continuous two-line fit. Strain, at the last snapshot (Figure 3.10): "
+       "half_maximum as strain_thickness; strips: the same rule in strips of 5 D50 along x, their max, 90th "
+       "percentile and median"}};
   j["d50_m"] = frame.d50;
   j["surface_top_m"] = frame.surface_top;
   j["rough_section_m"] = {frame.rough_x0, frame.rough_x1};
@@ -261,6 +313,12 @@ void write_band_study(const fs::path& dir, const an::BandStudy& study, json summ
   j["shear_band_thickness_d50"] = {{"snapshot_mm", thick.u_mm},
                                    {"profile", number_or_null(thick.column.thickness_d50())},
                                    {"strain", number_or_null(thick.strain.thickness_d50())}};
+  const an::SnapshotBands &column_stage = study.column_measures(), &strain_stage = study.strain_measures();
+  j["band_measures"] = {{"valley_depth_d50", study.valley_depth_d50},
+                        {"column_snapshot_mm", column_stage.u_mm},
+                        {"strain_snapshot_mm", strain_stage.u_mm},
+                        {"column", column_measures_json(column_stage.column, column_stage.measures)},
+                        {"strain", strain_measures_json(strain_stage.strain, strain_stage.measures)}};
   j["mound"] = mound_json(peak.mound, frame);
   j["mound"]["snapshot_mm"] = peak.u_mm;
   j["orientations"] = {{"snapshot_mm", peak.u_mm},
@@ -284,6 +342,8 @@ void write_band_study(const fs::path& dir, const an::BandStudy& study, json summ
                          {"osullivan", strain_name("osullivan", b.label)}};
     s["profile"] = column_json(b.column);
     s["strain"] = strain_json(b.strain);
+    s["measures"] = {{"column", column_measures_json(b.column, b.measures)},
+                     {"strain", strain_measures_json(b.strain, b.measures)}};
     s["mound"] = mound_json(b.mound, frame);
     s["S2"] = axis_json(b.s2);
     s["rupture_right"] = axis_json(b.right.band);
