@@ -32,6 +32,7 @@ set(INTERPHASE_CLI_SOURCES
   cli/band_outputs.cpp
   cli/sweep_file.cpp
   cli/sweep_tables.cpp
+  cli/reproduction_report.cpp
   cli/sweep_command.cpp
 )
 

@@ -51,6 +51,9 @@ inline constexpr double same_snapshot_mm = 0.005;
 /// shear. (Its strain band, Figure 3.10, is at steady state: the last snapshot.)
 inline constexpr double paper_column_stage_mm = 2.0;
 
+/// The paper's stage for the first ruptures S1 at both ends (Figure 3.6a, section 3.4.2).
+inline constexpr double paper_first_ruptures_mm = 0.5;
+
 /// One row of the run's particle column table (columns.csv): a particle of a column at a
 /// snapshot, lengths in mm.
 struct ColumnRow {
@@ -142,6 +145,10 @@ struct BandStudy {
   std::size_t column_stage = 0;   ///< the paper's stage for the column measures: 2 mm, else for_thickness
   std::size_t strain_stage = 0;   ///< the paper's stage for the strain measures: steady state, the last snapshot
   double valley_depth_d50 = 0.0;  ///< the asperity tips' height above the lowest valley
+  /// The first snapshot whose strain field has a band (its row average near the surface at
+  /// least min_contrast times the far field's): where localisation is first seen.
+  std::optional<std::size_t> first_localised;
+  std::optional<std::size_t> first_ruptures;  ///< the snapshot at 0.5 mm, if the record has one
   double increment_from_mm = 0.0, increment_to_mm = 0.0;
   strain::StrainField increment;  ///< small strain between the snapshots bracketing the peak
   double phi_deg = 0.0;           ///< phi_p
@@ -304,6 +311,9 @@ namespace detail {
     out.snapshots.push_back(std::move(b));
   }
   if (record.final) out.final = total(record.final->particles);
+  for (std::size_t k = 0; k < out.snapshots.size() && !out.first_localised; ++k)
+    if (out.snapshots[k].strain.found()) out.first_localised = k;
+  out.first_ruptures = snapshot_at(snaps, paper_first_ruptures_mm);
 
   // Theory inputs: the small-strain increment between the snapshots bracketing the peak, over
   // the configuration at the first of them, where the surface has moved left by

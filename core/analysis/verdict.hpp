@@ -48,7 +48,7 @@ inline Verdict judge(const EnsembleSummary& engine, const PaperValue& paper) {
   return v;
 }
 
-/// "agrees", "disagrees by +0.07 +- 0.02" or "cannot be decided with 3 samples", the numbers to
+/// "agrees", "disagrees by +0.07 ± 0.02" or "cannot be decided with 3 samples", the numbers to
 /// `digits` decimals.
 inline std::string describe(const Verdict& v, int digits = 2) {
   const auto number = [digits](double x, bool sign) {
@@ -60,7 +60,7 @@ inline std::string describe(const Verdict& v, int digits = 2) {
     case Agreement::agrees:
       return "agrees";
     case Agreement::disagrees:
-      return "disagrees by " + number(v.difference, true) + " +- " + number(v.uncertainty, false);
+      return "disagrees by " + number(v.difference, true) + " ± " + number(v.uncertainty, false);
     case Agreement::undecided:
       break;
   }

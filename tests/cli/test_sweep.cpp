@@ -328,6 +328,7 @@ TEST_CASE(
   const TempDir dir;
   dir.write("shear.toml", tiny_shear());
   const fs::path file = dir.write("sweep.toml", R"([sweep]
+name = "group-1"
 title = "asperity height"
 base = "shear.toml"
 [sweep.vary]
@@ -393,16 +394,31 @@ base = "shear.toml"
   CHECK(collected.status == 0);
   CHECK(slurp(out / "summary.csv") == summary);
 
-  // The report over every sweep below a directory: the findings with this sweep's cases where
-  // it can (the orientations), and the command that runs each missing group.
+  // The report over every sweep below a directory. Two sweeps of one name cannot both be in it.
+  const auto twice = run_main({"sweep", "--report", dir.path().string()});
+  CHECK(twice.status == 2);
+  CHECK_THAT(twice.err, Contains("two sweeps named \"group-1\""));
+  fs::remove_all(split);
+  // With this sweep as group-1, R_t = 1 D50 is Simulation A on one grain sample: its findings
+  // are there, each undecidable from one sample; the groups not run say how to run them.
   const auto report = run_main({"sweep", "--report", dir.path().string()});
   INFO(report.out << report.err);
   REQUIRE(report.status == 0);
   const std::string md = slurp(dir.path() / "REPRODUCTION.md");
-  CHECK_THAT(md, Contains("| `sweep` | 2 of 2 |"));
-  CHECK_THAT(md, Contains("Not run: `interphase sweep tools/scenes/sweeps/group-1.toml"));
-  CHECK_THAT(
-      md, Contains("## 5. Roscoe's solution predicts the S2 orientation best") && Contains("| sweep | rt_d50=0.5 |"));
+  CHECK_THAT(md, Contains("| `group-1` | 2 of 2 | 1 |"));
+  CHECK_THAT(md, Contains("Not run: `interphase sweep tools/scenes/sweeps/group-3.toml"));
+  CHECK_THAT(md, Contains("## What was fitted and what is predicted") &&
+                     Contains("| Simulation A: first peak stress ratio | fitted | 0.577 |"));
+  CHECK_THAT(md, Contains("**Table 3.3**") && Contains("Why theta_R near 0 is forced for S2"));
+  const auto findings = nlohmann::json::parse(slurp(dir.path() / "findings.json"));
+  const auto& list = findings.at("findings");
+  const auto peak = std::find_if(list.begin(), list.end(), [](const auto& f) { return f.at("id") == "peak_A"; });
+  REQUIRE(peak != list.end());
+  CHECK(peak->at("engine").at("n") == 1);
+  CHECK(peak->at("engine").at("ci95").is_null());
+  CHECK(peak->at("verdict").at("agreement") == "undecided");
+  CHECK(peak->at("verdict").at("text") == "cannot be decided with 1 sample");
+  CHECK(peak->at("role") == "fitted");
   const fs::path empty = dir.path() / "empty";
   fs::create_directories(empty);
   const auto nothing = run_main({"sweep", "--report", empty.string()});

@@ -319,6 +319,18 @@ void write_band_study(const fs::path& dir, const an::BandStudy& study, json summ
                         {"strain_snapshot_mm", strain_stage.u_mm},
                         {"column", column_measures_json(column_stage.column, column_stage.measures)},
                         {"strain", strain_measures_json(strain_stage.strain, strain_stage.measures)}};
+  j["localisation"] = {
+      {"first_snapshot_mm", study.first_localised ? json(study.snapshots[*study.first_localised].u_mm) : json(nullptr)},
+      {"definition",
+       "the first snapshot whose strain band (strain_thickness) is found: its band value is at least min_contrast "
+       "times the far field (shear_band.hpp)"}};
+  if (study.first_ruptures) {
+    const an::SnapshotBands& early = study.snapshots[*study.first_ruptures];
+    j["first_ruptures"] = {
+        {"snapshot_mm", early.u_mm}, {"right", axis_json(early.right.band)}, {"left", axis_json(early.left.band)}};
+  } else {
+    j["first_ruptures"] = {{"snapshot_mm", nullptr}, {"reason", "no snapshot at 0.5 mm"}};
+  }
   j["mound"] = mound_json(peak.mound, frame);
   j["mound"]["snapshot_mm"] = peak.u_mm;
   j["orientations"] = {{"snapshot_mm", peak.u_mm},

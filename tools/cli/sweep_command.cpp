@@ -26,6 +26,7 @@
 #include "json_file.hpp"
 #include "option_number.hpp"
 #include "progress.hpp"
+#include "reproduction_report.hpp"
 #include "run_layout.hpp"
 #include "run_status.hpp"
 #include "shell_quote.hpp"
@@ -267,19 +268,7 @@ int run_sweep(const SweepArgs& args, std::ostream& out) {
     collect(read_recorded_sweep(dir), dir, !args.no_figures, out);
     return 0;
   }
-  if (!args.report.empty()) {
-    const fs::path dir = args.report;
-    if (!fs::is_directory(dir)) throw InputError("--report: " + dir.string() + ": no such directory");
-    std::size_t found = 0;
-    for (const auto& entry : fs::directory_iterator(dir))
-      if (fs::exists(entry.path() / "sweep.json")) {
-        collect(read_recorded_sweep(entry.path()), entry.path(), false, out);
-        ++found;
-      }
-    if (found == 0)
-      throw InputError("--report: " + dir.string() + " holds no sweep (no subdirectory with a sweep.json)");
-    return run_plot_script("reproduction.py", dir, out) ? 0 : exit_internal;
-  }
+  if (!args.report.empty()) return write_reproduction_report(args.report, out) == 0 ? 0 : exit_internal;
   if (args.sweep_file.empty()) throw InputError("sweep: a SWEEP file, --collect DIR or --report DIR is required");
   std::string stop_at;
   if (!args.stop_at.empty())

@@ -27,8 +27,8 @@ struct SweepArgs {
 
 /// Adds `sweep SWEEP.toml [--out DIR] [--jobs N] [--threads T] [--replicates N] [--stop-at MM] [--case I]
 /// [--emit slurm] [--no-progress] [--no-figures]`, `sweep --collect DIR` and `sweep --report DIR`
-/// (every sweep in DIR's subdirectories collected, then DIR/REPRODUCTION.md written by
-/// tools/plot/reproduction.py: the paper's findings beside the engine's).
+/// (every sweep in DIR's subdirectories collected, then DIR/findings.json and DIR/REPRODUCTION.md:
+/// the paper's findings beside the engine's, reproduction_report.hpp).
 CLI::App* add_sweep_command(CLI::App& app, SweepArgs& args);
 
 /// Runs the sweep. Each run (a case on one grain sample: sweep_runs) runs in DIR/cases/NAME/

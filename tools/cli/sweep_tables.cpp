@@ -57,7 +57,12 @@ const std::vector<MetricSource>& metric_sources() {
       {"band_strain_strips_max_d50", "bands", "band_measures.strain.strips.max_d50"},
       {"band_strain_strips_p90_d50", "bands", "band_measures.strain.strips.p90_d50"},
       {"band_valley_depth_d50", "bands", "band_measures.valley_depth_d50"},
+      {"localisation_mm", "bands", "localisation.first_snapshot_mm"},
       {"s2_theta_deg", "bands", "orientations.S2.theta_deg"},
+      {"s1_right_theta_deg", "bands", "orientations.rupture_right.theta_deg"},
+      {"s1_left_theta_deg", "bands", "orientations.rupture_left.theta_deg"},
+      {"s1_right_0_5mm_theta_deg", "bands", "first_ruptures.right.theta_deg"},
+      {"s1_left_0_5mm_theta_deg", "bands", "first_ruptures.left.theta_deg"},
       {"phi_p_deg", "bands", "theory.phi_p_deg"},
       {"psi_p_deg", "bands", "theory.lower_half.psi_p_deg"},
       {"beta_deg", "bands", "theory.lower_half.beta_deg"},
@@ -65,6 +70,12 @@ const std::vector<MetricSource>& metric_sources() {
       {"theta_R", "bands", "theory.lower_half.theta_R"},
       {"theta_V", "bands", "theory.lower_half.theta_V"},
       {"theta_A", "bands", "theory.lower_half.theta_A"},
+      {"right_psi_p_deg", "bands", "theory.right_third.psi_p_deg"},
+      {"right_beta_deg", "bands", "theory.right_third.beta_deg"},
+      {"right_theta_C", "bands", "theory.right_third.theta_C"},
+      {"right_theta_R", "bands", "theory.right_third.theta_R"},
+      {"right_theta_V", "bands", "theory.right_third.theta_V"},
+      {"right_theta_A", "bands", "theory.right_third.theta_A"},
   };
   return sources;
 }

@@ -1,13 +1,18 @@
 #!/usr/bin/python3
-"""Figures of a sweep (interphase sweep): DIR/summary.csv and DIR/sweep.json in, PNGs out.
+"""Figures of a sweep (interphase sweep): DIR/ensemble.csv, DIR/summary.csv and DIR/sweep.json
+in, PNGs out. It only draws: the statistics are the command's (ensemble.csv).
 
-  figures/sweep_peak.png       peak stress ratio against each varied number (one panel each)
-  figures/sweep_thickness.png  shear band thickness (both measures) against peak stress ratio
-  figures/sweep_column9.png    column 9's horizontal displacement against height, every finished
-                               case, at 1 and 2 mm of shear (Figures 3.8 and 3.12)
+  figures/sweep_peak.png       peak stress ratio against each varied number (one panel each):
+                               the mean over the grain samples with its 95 % interval, and each
+                               sample as a small dot
+  figures/sweep_thickness.png  shear band thickness (the column's 10 % decay at 2 mm and the
+                               strain strips' 90th percentile) against peak stress ratio, means
+                               with their intervals
+  figures/sweep_column9.png    column 9's horizontal displacement against height at 1 and 2 mm
+                               of shear (Figures 3.8 and 3.12): the binned profile bands.json
+                               holds, for the first sample of every case
 
-The peak is the paper's (first_peak_stress_ratio: the first maximum followed by softening);
-the largest value of the series is drawn beside it, hollow.
+The peak is the paper's (first_peak_stress_ratio: the first maximum followed by softening).
 Usage: sweep.py DIR
 """
 import csv
@@ -37,15 +42,23 @@ def label_of(key):
     return names.get(last, last)
 
 
+def read_csv(path):
+    if not os.path.isfile(path):
+        return []
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
 def main(directory):
     with open(os.path.join(directory, "sweep.json")) as f:
         sweep = json.load(f)
-    with open(os.path.join(directory, "summary.csv")) as f:
-        rows = list(csv.DictReader(f))
+    rows = read_csv(os.path.join(directory, "summary.csv"))
+    ensembles = read_csv(os.path.join(directory, "ensemble.csv"))
     out = os.path.join(directory, "figures")
     os.makedirs(out, exist_ok=True)
     title = sweep.get("title") or sweep.get("name", "")
-    numeric = [k for k in sweep["varied"] if all(number(r[k]) is not None for r in rows)]
+    keys = [k for k in sweep["varied"] if k != "interface_shear.sample.seed"]
+    numeric = [k for k in keys if ensembles and all(number(e[k]) is not None for e in ensembles)]
 
     panels = max(1, len(numeric))
     fig, axes = plt.subplots(1, panels, figsize=(4.8 * panels, 3.8), squeeze=False)
@@ -53,11 +66,15 @@ def main(directory):
         if key is None:
             ax.text(0.5, 0.5, "no numeric key varied", ha="center", va="center", transform=ax.transAxes)
             continue
-        pts = sorted((number(r[key]), number(r["first_peak_stress_ratio"]), number(r["peak_stress_ratio"])) for r in rows)
-        xs = [p[0] for p in pts if p[1] is not None]
-        ax.plot(xs, [p[1] for p in pts if p[1] is not None], "o-", color="C0", label="first peak")
-        ax.plot([p[0] for p in pts if p[2] is not None], [p[2] for p in pts if p[2] is not None], "o", mfc="none",
-                color="C1", label="largest")
+        pts = sorted((number(e[key]), number(e["first_peak_stress_ratio_mean"]), number(e["first_peak_stress_ratio_ci95"]))
+                     for e in ensembles)
+        pts = [p for p in pts if p[1] is not None]
+        ax.errorbar([p[0] for p in pts], [p[1] for p in pts], yerr=[p[2] or 0.0 for p in pts], fmt="o-", color="C0",
+                    capsize=3, label="first peak: mean, 95 %")
+        samples = [(number(r[key]), number(r["first_peak_stress_ratio"])) for r in rows if r["status"] == "finished"]
+        samples = [p for p in samples if p[0] is not None and p[1] is not None]
+        ax.plot([p[0] for p in samples], [p[1] for p in samples], ".", color="C0", alpha=0.35, ms=4,
+                label="each sample")
         positive = [p[0] for p in pts if p[0] > 0]
         if positive and len(positive) == len(pts) and max(positive) / min(positive) > 20:
             ax.set_xscale("log")
@@ -73,12 +90,14 @@ def main(directory):
     print("wrote", path)
 
     fig, ax = plt.subplots(figsize=(5.0, 3.8))
-    for column, marker, name in (("band_thickness_profile_d50", "o", "column profile"),
-                                 ("band_thickness_strain_d50", "s", "strain field")):
-        pts = [(number(r["first_peak_stress_ratio"]), number(r[column])) for r in rows]
+    for column, marker, name in (("band_column_decay_10_d50", "o", "column 9 at 2 mm, 10 % decay"),
+                                 ("band_strain_strips_p90_d50", "s", "strain strips, 90th percentile")):
+        pts = [(number(e["first_peak_stress_ratio_mean"]), number(e[column + "_mean"]), number(e[column + "_ci95"]))
+               for e in ensembles]
         pts = [p for p in pts if p[0] is not None and p[1] is not None]
-        ax.plot([p[0] for p in pts], [p[1] for p in pts], marker, label=name)
-    ax.set_xlabel("peak stress ratio")
+        ax.errorbar([p[0] for p in pts], [p[1] for p in pts], yerr=[p[2] or 0.0 for p in pts], fmt=marker, capsize=3,
+                    label=name)
+    ax.set_xlabel("peak stress ratio (mean)")
     ax.set_ylabel("shear band thickness ($D_{50}$)")
     ax.set_title(title)
     ax.grid(True, alpha=0.3)
@@ -89,51 +108,47 @@ def main(directory):
     plt.close(fig)
     print("wrote", path)
 
-    draw_column9(directory, sweep, rows, out, title)
+    draw_column9(directory, rows, out, title)
 
 
-def column_profile(case_dir, label, column=9, bin_mm=0.7):
-    """(height mm, mean ux mm) of one column at one snapshot, in bins of one D50, or None."""
-    path = os.path.join(case_dir, "columns.csv")
+def column_profile(case_dir, label):
+    """(heights, v) of the column profile bands.json holds at the snapshot `label`, in D50 above
+    the surface top and as a fraction of the boundary displacement; None if absent."""
+    path = os.path.join(case_dir, "bands.json")
     if not os.path.isfile(path):
         return None
-    bins = {}
     with open(path) as f:
-        for r in csv.DictReader(f):
-            if r["snapshot_mm"] != label or int(r["column"]) != column:
-                continue
-            k = int(float(r["y0_mm"]) // bin_mm)
-            s = bins.setdefault(k, [0.0, 0])
-            s[0] += float(r["ux_mm"])
-            s[1] += 1
-    if not bins:
-        return None
-    ks = sorted(bins)
-    return [(k + 0.5) * bin_mm for k in ks], [bins[k][0] / bins[k][1] for k in ks]
+        bands = json.load(f)
+    for s in bands.get("snapshots", []):
+        if s.get("label") == label:
+            bins = s.get("profile", {}).get("bins_z_v_count", [])
+            if bins:
+                return [b[0] for b in bins], [b[1] for b in bins]
+    return None
 
 
-def draw_column9(directory, sweep, rows, out, title):
+def draw_column9(directory, rows, out, title):
     labels = ("1.00", "2.00")
+    first = [r for r in rows if r["status"] == "finished" and r.get("replicate", "1") == "1"]
     fig, axes = plt.subplots(1, len(labels), figsize=(9.0, 4.2), squeeze=False, sharey=True)
     drawn = 0
     for ax, label in zip(axes[0], labels):
-        for i, r in enumerate(rows):
-            if r["status"] != "finished":
-                continue
+        for i, r in enumerate(first):
             prof = column_profile(os.path.join(directory, "cases", r["case"]), label)
             if prof is None:
                 continue
-            ax.plot(prof[1], prof[0], "-", lw=1.2, color=plt.cm.viridis(i / max(1, len(rows) - 1)), label=r["case"])
+            ax.plot(prof[1], prof[0], "-", lw=1.2, color=plt.cm.viridis(i / max(1, len(first) - 1)), label=r["case"])
             drawn += 1
         ax.set_title(f"{float(label):g} mm of shear")
-        ax.set_xlabel("horizontal displacement of column 9 (mm)")
+        ax.set_xlabel("horizontal displacement / boundary's")
         ax.grid(True, alpha=0.3)
-    axes[0][0].set_ylabel("initial height (mm)")
+    axes[0][0].set_ylabel("initial height above the tips ($D_{50}$)")
     if drawn == 0:
         plt.close(fig)
-        print("sweep.py: no finished case has column 9 at 1 or 2 mm; sweep_column9.png skipped", file=sys.stderr)
+        print("sweep.py: no finished case has its column profile at 1 or 2 mm; sweep_column9.png skipped",
+              file=sys.stderr)
         return
-    axes[0][-1].legend(fontsize=7, loc="upper left")
+    axes[0][-1].legend(fontsize=7, loc="upper right")
     fig.suptitle(title)
     fig.tight_layout()
     path = os.path.join(out, "sweep_column9.png")

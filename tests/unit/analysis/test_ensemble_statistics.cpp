@@ -81,7 +81,7 @@ TEST_CASE("A verdict agrees, disagrees or cannot be decided from the interval", 
   const auto far = analysis::judge(of(0.70, 0.01), saturation);
   CHECK(far.agreement == analysis::Agreement::disagrees);
   CHECK_THAT(far.difference, within_abs(0.07, 1e-12));
-  CHECK(analysis::describe(far) == "disagrees by +0.07 +- 0.01");
+  CHECK(analysis::describe(far) == "disagrees by +0.07 ± 0.01");
   // Straddling its edge, or wider than it: cannot be decided.
   CHECK(analysis::judge(of(0.66, 0.02), saturation).agreement == analysis::Agreement::undecided);
   CHECK(analysis::judge(of(0.63, 0.05), saturation).agreement == analysis::Agreement::undecided);
