@@ -33,7 +33,10 @@ struct ShearState {
   double surface_normal_stress = 0.0;  ///< on the rough section, Pa
   double shear_stress = 0.0;           ///< on the rough section, Pa
   double stress_ratio = 0.0;           ///< shear over normal force summed on the asperities
-  double dilation = 0.0;               ///< rise of the top wall since shearing began, m
+  /// The same over the interior asperities only, the first and last left out (the leading
+  /// tooth pushes the sample like a blade, the last one trails); 0 with fewer than three.
+  double interior_stress_ratio = 0.0;
+  double dilation = 0.0;  ///< rise of the top wall since shearing began, m
   double top_wall_y = 0.0;
   double kinetic_energy = 0.0;
   double unbalanced_force_ratio = 0.0;
@@ -77,6 +80,9 @@ class InterfaceShearTest {
   [[nodiscard]] const PreparationReport& preparation() const noexcept { return preparation_; }
   /// Rough segments of the lower wall: [first, last).
   [[nodiscard]] std::array<std::size_t, 2> rough_segments() const noexcept { return rough_; }
+  /// The lower wall's segments of the interior asperities (all but the first and last); empty
+  /// with fewer than three.
+  [[nodiscard]] std::array<std::size_t, 2> interior_segments() const noexcept { return interior_; }
 
   /// Preparation, in four stages, all but the last with reduced friction (friction_preparation)
   /// so that the grains slide into a dense packing:
@@ -284,6 +290,12 @@ class InterfaceShearTest {
     st.shear_stress = fx / area;  // the boundary moves left; the sample resists towards +x
     st.surface_normal_stress = -fy / area;
     st.stress_ratio = fy < 0.0 ? fx / -fy : 0.0;
+    double ix = 0.0, iy = 0.0;
+    for (std::size_t s = interior_[0]; s < interior_[1]; ++s) {
+      ix += lower.segment_fx[s];
+      iy += lower.segment_fy[s];
+    }
+    st.interior_stress_ratio = iy < 0.0 ? ix / -iy : 0.0;
     st.top_wall_y = world_.walls()[top_wall].y.front();
     st.dilation = st.top_wall_y - top_start_;
     st.kinetic_energy = world_.energy().kinetic();
@@ -398,6 +410,10 @@ class InterfaceShearTest {
         surface_ = place_measured_profile(s.surface.measured, x0, rough_length);
         break;
     }
+    if (s.surface.datum == SurfaceDatum::tips && !surface_.y.empty()) {
+      const double tips = *std::max_element(surface_.y.begin(), surface_.y.end());
+      for (double& y : surface_.y) y -= tips;
+    }
     // Segment 0 runs from the left run-out across the left dead zone, segments 1 .. n-1 follow
     // the n points of the rough section, the last crosses the right dead zone and run-out.
     const double run_out = s.shear_displacement + 4.0 * s.d_max;
@@ -407,6 +423,7 @@ class InterfaceShearTest {
     xs.push_back(s.length + run_out);
     ys.push_back(0.0);
     rough_ = {1, surface_.size()};
+    interior_ = interior_of(surface_.y);
     Wall lower = Wall::polyline("lower", xs, ys, dead);
     for (std::size_t j = rough_[0]; j < rough_[1]; ++j) lower.segment_material[j] = rough;
     world_.add_wall(std::move(lower));
@@ -554,6 +571,7 @@ class InterfaceShearTest {
   World<Model, Precision> world_;
   Profile surface_;
   std::array<std::size_t, 2> rough_{0, 0};
+  std::array<std::size_t, 2> interior_{0, 0};
   PreparationReport preparation_;
   std::vector<std::vector<std::int32_t>> columns_;
   /// Where shearing stands: started, the lower wall's displacement at the start, the next

@@ -14,8 +14,14 @@ namespace interphase::scene {
 enum class SurfaceKind { regular, irregular, measured };
 
 /// The rough section of the lower boundary, in D50 units as in Table 3.1.
+/// Which part of the rough section stands level with the dead zones: the valleys (the
+/// paper's box, the asperities rise R_t above the dead zones, so the leading tooth pushes the
+/// sample like a blade) or the tips (the asperities cut into the sample below the dead zones).
+enum class SurfaceDatum { valleys, tips };
+
 struct SurfaceSpec {
   SurfaceKind kind = SurfaceKind::regular;
+  SurfaceDatum datum = SurfaceDatum::valleys;
   double rt_d50 = 1.0;  ///< asperity height R_t / D50 (mean, for irregular)
   double sw_d50 = 2.0;  ///< asperity width S_w / D50
   double sr_d50 = 0.0;  ///< spacing between asperities S_r / D50

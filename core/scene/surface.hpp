@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -168,6 +169,24 @@ inline Roughness roughness(const Profile& p, double d50) {
   if (a_max < p.x.front()) r.r_max_l = r.rt;  // the profile is shorter than the gauge
   r.rn = r.r_max_l / d50;
   return r;
+}
+
+/// The interior asperities of a profile of heights `y`: the points from the bottom of the
+/// first tip's falling flank to the bottom of the last tip's rising flank, as the half-open
+/// range [first, last) of the segments joining point j - 1 to point j (the interface shear
+/// box's numbering of its lower wall). A tip is a point higher than the one before it and not
+/// lower than the one after. Empty ({0, 0}) with fewer than three tips: no asperity is then
+/// interior.
+inline std::array<std::size_t, 2> interior_of(const std::vector<double>& y) {
+  std::vector<std::size_t> tips;
+  for (std::size_t k = 1; k + 1 < y.size(); ++k)
+    if (y[k] > y[k - 1] && y[k] >= y[k + 1]) tips.push_back(k);
+  if (tips.size() < 3) return {0, 0};
+  std::size_t first = tips.front(), last = tips.back();
+  while (first + 1 < y.size() && y[first + 1] < y[first]) ++first;
+  while (last > 0 && y[last - 1] < y[last]) --last;
+  if (last <= first) return {0, 0};
+  return {first + 1, last + 1};
 }
 
 }  // namespace interphase::scene

@@ -148,6 +148,7 @@ checkpoint_minutes = 0.0
 
 [interface_shear.surface]
 kind = "irregular"
+datum = "tips"
 rt_d50 = 0.5
 sw_d50 = 3.0
 sr_d50 = 1.0

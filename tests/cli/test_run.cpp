@@ -6,7 +6,9 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -119,10 +121,12 @@ TEST_CASE("interphase run of a small interface shear test writes the contract's 
   for (const char* key : {"\"particles\"", "\"steps\"", "\"dt_s\"", "\"wall_seconds\"", "\"particle_steps_per_second\"",
                           "\"peak_stress_ratio\"", "\"shear_displacement_at_peak_mm\"", "\"residual_stress_ratio\"",
                           "\"first_peak_stress_ratio\"", "\"shear_displacement_at_first_peak_mm\"",
-                          "\"max_dilation_mm\"", "\"max_inertial_number\"", "\"porosity\"", "\"rn\": 1.0"})
+                          "\"max_dilation_mm\"", "\"max_inertial_number\"", "\"porosity\"", "\"rn\": 1.0",
+                          "\"first_peak_interior_stress_ratio\"", "\"residual_interior_stress_ratio\""})
     CHECK_THAT(summary, Contains(key));
   const std::string series = slurp(out / "series.csv");
   CHECK(series.rfind("step,time_s,shear_displacement_mm,normal_stress_kpa,shear_stress_kpa", 0) == 0);
+  CHECK_THAT(series, Contains(",inertial_number,interior_stress_ratio\n"));
   CHECK(std::count(series.begin(), series.end(), '\n') >= 11);  // the start and every 0.02 mm
   const std::string columns = slurp(out / "columns.csv");
   CHECK(columns.rfind("snapshot_mm,column,id,x0_mm,y0_mm,x_mm,y_mm,ux_mm,uy_mm\n0.10,1,", 0) == 0);
@@ -236,4 +240,42 @@ TEST_CASE(
   CHECK(slurp(killed / "columns.csv") == slurp(whole / "columns.csv"));
   for (const char* snap : {"start.csv", "shear-0.10mm.csv", "shear-0.20mm.csv", "final.csv"})
     CHECK(slurp(killed / "snapshots" / snap) == slurp(whole / "snapshots" / snap));
+}
+
+TEST_CASE("A surface with its tips level with the dead zones cuts below them, and the run fills its valleys",
+          "[cli][run][slow]") {
+  const TempDir dir;
+  const fs::path file = dir.write("shear.toml", tiny_shear());
+  const fs::path out = dir.path() / "out";
+  const auto r = run_main({"run", file.string(), "--out", out.string(), "--no-progress", "--no-figures", "--set",
+                           "interface_shear.surface.datum=\"tips\"", "--set", "interface_shear.surface.rt_d50=1.0"});
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  // surface.csv: x_m,y_m from the tips at 0 down to valleys one D50 below.
+  std::istringstream surface(slurp(out / "surface.csv"));
+  std::string line;
+  std::getline(surface, line);
+  double top = -1.0, bottom = 1.0;
+  while (std::getline(surface, line)) {
+    const double y = std::stod(line.substr(line.find(',') + 1));
+    top = std::max(top, y), bottom = std::min(bottom, y);
+  }
+  const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
+  const double d50 = summary.at("d50_m").get<double>();
+  CHECK_THAT(top, Catch::Matchers::WithinAbs(0.0, 1e-15));
+  CHECK_THAT(bottom, Catch::Matchers::WithinRel(-d50, 1e-9));
+  // Grains sit in the valleys, below the dead zones' level.
+  std::istringstream start(slurp(out / "snapshots" / "start.csv"));
+  std::getline(start, line);
+  std::size_t below = 0;
+  while (std::getline(start, line)) {
+    std::stringstream cells(line);
+    std::string id, x, y;
+    std::getline(cells, id, ',');
+    std::getline(cells, x, ',');
+    std::getline(cells, y, ',');
+    below += std::stod(y) < 0.0;
+  }
+  CHECK(below > 0);
+  CHECK(summary.at("first_peak_interior_stress_ratio").is_number());
 }

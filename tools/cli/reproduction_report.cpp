@@ -89,6 +89,17 @@ std::map<int, double> by_replicate(const SweepData& d, const EnsembleResult& e, 
 
 an::EnsembleSummary summary_of(const std::vector<double>& v) { return an::summarize(v); }
 
+/// a's metric ma minus b's metric mb, sample by sample (the replicates of one number share
+/// their grain seed, so the difference is paired), over the samples both gave.
+std::vector<double> paired(const SweepData& d, const EnsembleResult& a, std::size_t ma, const EnsembleResult& b,
+                           std::size_t mb) {
+  const auto x = by_replicate(d, a, ma), y = by_replicate(d, b, mb);
+  std::vector<double> out;
+  for (const auto& [rep, v] : x)
+    if (const auto it = y.find(rep); it != y.end()) out.push_back(v - it->second);
+  return out;
+}
+
 // ---- Text --------------------------------------------------------------------------------------
 
 std::string number(double v, int digits) {
@@ -538,16 +549,105 @@ class Study {
     r.md << "\n";
   }
 
+  void geometry(Report& r) const {
+    r.md << "## 7. What the leading tooth adds to the saturation\n\n"
+         << "The engine's saturation lies above the paper's 0.63 (section 2). In the paper's box the dead zones are "
+            "level with the valleys, so the first asperity stands R_t proud of the dead zone and pushes the sample "
+            "like a blade. Two ways to take it out: the stress ratio over the interior asperities only (the first "
+            "and last left out), and a surface whose tips are level with the dead zones (`datum = \"tips\"`). "
+            "Neither is the paper's; the differences say how much of the gap is geometry.\n\n";
+    const SweepData* g = sweep("geometry");
+    if (g == nullptr || g->ensembles.empty()) {
+      r.md << missing("geometry", dir_) << "\n\n";
+      return;
+    }
+    const std::size_t first = metric("first_peak_stress_ratio"), inner = metric("first_peak_interior_stress_ratio");
+    r.md << "| R_t/D50 | datum | samples | first peak | first peak, interior asperities |\n|---|---|---|---|---|\n";
+    for (const auto& e : g->ensembles)
+      r.md << "| " << e.values.at(0) << " | " << e.values.at(1) << " | " << e.finished << " | "
+           << with_interval(e.metrics[first], 3) << " | " << with_interval(e.metrics[inner], 3) << " |\n";
+    r.md << "\n";
+    const auto of = [&](double rt, const char* datum) -> const EnsembleResult* {
+      for (const auto& e : g->ensembles)
+        if (matches(*g, e.values, {{"rt_d50", rt}}) && e.values.at(1) == std::string("\"") + datum + "\"" &&
+            e.finished > 0)
+          return &e;
+      return nullptr;
+    };
+    for (const double rt : {1.0, 3.0, 5.0}) {
+      const EnsembleResult *valleys = of(rt, "valleys"), *tips = of(rt, "tips");
+      if (valleys == nullptr || tips == nullptr) continue;
+      const std::string at = "R_t = " + number(rt, 0) + " D50";
+      const Finding& blade = r.add({"tooth_datum_" + number(rt, 0),
+                                    "Leading tooth, " + at + ": first peak, valleys minus tips datum",
+                                    "test",
+                                    "geometry, per sample",
+                                    {0.0, 0.0, 0.01},
+                                    summary_of(paired(*g, *valleys, first, *tips, first)),
+                                    {},
+                                    3});
+      const Finding& ends = r.add({"tooth_interior_" + number(rt, 0),
+                                   "End teeth, " + at + ": first peak, all asperities minus the interior ones",
+                                   "test",
+                                   "geometry, valleys datum, per sample",
+                                   {0.0, 0.0, 0.01},
+                                   summary_of(paired(*g, *valleys, first, *valleys, inner)),
+                                   {},
+                                   3});
+      r.md << "- " << at << ": valleys minus tips " << with_interval(blade.engine, 3) << " ("
+           << an::describe(blade.verdict, 3) << " with no effect, ± 0.01); all asperities minus the interior ones "
+           << with_interval(ends.engine, 3) << " (" << an::describe(ends.verdict, 3) << " with no effect).\n";
+    }
+    r.md << "\nA difference that \"disagrees\" with no effect is an effect: its size, set against the gap "
+            "between the engine's saturation and the paper's, is the part of the gap the leading tooth "
+            "explains.\n\n";
+  }
+
+  void rate(Report& r) const {
+    r.md << "## 8. Rate beyond the peak\n\n"
+         << "Simulation A at the default inertial number 5e-4 and at 1.5e-4, 3.3 times slower: the differences "
+            "(slower minus default, per sample) of what the study reports. The test is quasi-static where they "
+            "lie within the stated tolerance.\n\n";
+    const SweepData* d = sweep("rate");
+    const EnsembleResult *fast = find_case(d, {{"target_inertial_number", 5e-4}}),
+                         *slow = find_case(d, {{"target_inertial_number", 1.5e-4}});
+    if (fast == nullptr || slow == nullptr) {
+      r.md << (d ? std::string("The rate sweep has not finished both cases.") : missing("rate", dir_)) << "\n\n";
+      return;
+    }
+    for (const auto& [key, what, tolerance, digits] :
+         {std::tuple{"first_peak_stress_ratio", "first peak", stress_ratio_reading, 3},
+          std::tuple{"residual_stress_ratio", "residual stress ratio", stress_ratio_reading, 3},
+          std::tuple{"max_dilation_mm", "largest dilation (mm)", 0.02, 3},
+          std::tuple{"band_column_decay_10_d50", "band, column 9 at 2 mm, 10 % decay (D50)", thickness_reading, 1},
+          std::tuple{"band_strain_strips_p90_d50", "band, strain strips p90 (D50)", thickness_reading, 1}}) {
+      const std::size_t m = metric(key);
+      const Finding& f = r.add({std::string("rate_") + key,
+                                std::string("Rate, ") + what + ": I = 1.5e-4 minus 5e-4",
+                                "test",
+                                std::string("rate, ") + key + ", per sample",
+                                {0.0, 0.0, tolerance},
+                                summary_of(paired(*d, *slow, m, *fast, m)),
+                                {},
+                                digits});
+      r.md << "- " << what << ": " << with_interval(fast->metrics[m], digits) << " at 5e-4, "
+           << with_interval(slow->metrics[m], digits) << " at 1.5e-4; the difference " << r.sentence(f) << ".\n";
+    }
+    r.md << "\n";
+  }
+
   void fitted_and_predicted(Report& r) const {
     r.md << "## What was fitted and what is predicted\n\n"
          << "The paper gives no rolling-resistance parameters, so they are free: mu_r = 0.15 was chosen so that "
             "Simulation A's first peak matches the paper's, and the asperity faces' friction 0.05 rests on surface "
             "B's peak. Those two numbers are fitted, not findings; every other number below is a prediction with "
-            "those settings frozen, and the S2 orientations are a consistency check (section 5).\n\n"
+            "those settings frozen, the S2 orientations are a consistency check (section 5), and a \"test\" is a "
+            "check of the engine's own (sections 7 and 8), judged against no effect.\n\n"
          << "| number | fitted on / predicted | paper | engine (95 %) | verdict |\n|---|---|---|---|---|\n";
     for (const auto& f : r.findings)
-      r.md << "| " << f.what << " | " << f.role << " | " << paper_text(f.paper, f.digits) << " | "
-           << with_interval(f.engine, f.digits) << " | " << an::describe(f.verdict, f.digits) << " |\n";
+      r.md << "| " << f.what << " | " << f.role << " | "
+           << (f.role == "test" ? "no effect, ± " + number(f.paper.tolerance, f.digits) : paper_text(f.paper, f.digits))
+           << " | " << with_interval(f.engine, f.digits) << " | " << an::describe(f.verdict, f.digits) << " |\n";
     r.md << "\n";
   }
 
@@ -635,6 +735,8 @@ int write_reproduction_report(const fs::path& dir, std::ostream& out) {
   study.height(r);
   study.orientations(r);
   study.first_ruptures(r);
+  study.geometry(r);
+  study.rate(r);
   const std::string findings = r.md.str();
   r.md.str("");
   study.header(r);

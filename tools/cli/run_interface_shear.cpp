@@ -47,19 +47,21 @@ using scene::ShearState;
 
 constexpr const char* series_header =
     "step,time_s,shear_displacement_mm,normal_stress_kpa,shear_stress_kpa,surface_normal_stress_kpa,stress_ratio,"
-    "dilation_mm,top_wall_y_mm,kinetic_energy_j,unbalanced_force_ratio,coordination_number,inertial_number\n";
+    "dilation_mm,top_wall_y_mm,kinetic_energy_j,unbalanced_force_ratio,coordination_number,inertial_number,"
+    "interior_stress_ratio\n";
 constexpr const char* columns_header = "snapshot_mm,column,id,x0_mm,y0_mm,x_mm,y_mm,ux_mm,uy_mm\n";
 constexpr const char* checkpoint_name = "checkpoint.bin";
 /// Raise whenever what a checkpoint holds changes: an older checkpoint is then refused by name
 /// instead of being misread.
-constexpr const char* checkpoint_format = "interface shear checkpoint, layout 9";
+constexpr const char* checkpoint_format = "interface shear checkpoint, layout 10";
 constexpr int exit_interrupted = 130;
 
 void append_row(std::string& out, const ShearState& s) {
   append_number(out, s.step);
-  for (const double v : {s.time, 1e3 * s.shear_displacement, 1e-3 * s.normal_stress, 1e-3 * s.shear_stress,
-                         1e-3 * s.surface_normal_stress, s.stress_ratio, 1e3 * s.dilation, 1e3 * s.top_wall_y,
-                         s.kinetic_energy, s.unbalanced_force_ratio, s.coordination_number, s.inertial_number}) {
+  for (const double v :
+       {s.time, 1e3 * s.shear_displacement, 1e-3 * s.normal_stress, 1e-3 * s.shear_stress,
+        1e-3 * s.surface_normal_stress, s.stress_ratio, 1e3 * s.dilation, 1e3 * s.top_wall_y, s.kinetic_energy,
+        s.unbalanced_force_ratio, s.coordination_number, s.inertial_number, s.interior_stress_ratio}) {
     out += ',';
     append_number(out, v);
   }
@@ -92,7 +94,7 @@ void write_checkpoint_header(StateWriter& w, const RunOptions& options) {
 struct ShearRecord {
   std::string series = series_header, columns = columns_header;
   double peak = 0.0, peak_at = 0.0, max_dilation = 0.0, max_inertial = 0.0;
-  std::vector<std::array<double, 2>> ratios;  // (displacement, stress ratio)
+  std::vector<std::array<double, 3>> ratios;  // (displacement, stress ratio, interior stress ratio)
   io::Snapshot initial;
   std::int64_t steps_before_shear = 0;
   double seconds = 0.0;        ///< wall time of the sessions before this one
@@ -106,7 +108,7 @@ struct ShearRecord {
     }
     max_dilation = std::max(max_dilation, s.dilation);
     max_inertial = std::max(max_inertial, s.inertial_number);
-    ratios.push_back({s.shear_displacement, s.stress_ratio});
+    ratios.push_back({s.shear_displacement, s.stress_ratio, s.interior_stress_ratio});
   }
 
   template <class Archive>
@@ -342,19 +344,28 @@ class ShearRun {
   /// localisation begin (section 3.4.1).
   struct Peaks {
     std::optional<analysis::PeakAt> first;
+    std::optional<analysis::PeakAt> first_interior;  ///< over the interior asperities, if there are any
     analysis::PeakAt largest;
     std::optional<double> onset_mm;
   };
   [[nodiscard]] Peaks peaks() const {
     std::vector<double> u, r;
-    for (const auto& [d, s] : record_.ratios) {
+    std::vector<double> interior;
+    for (const auto& [d, s, i] : record_.ratios) {
       u.push_back(d);
       r.push_back(s);
+      interior.push_back(i);
     }
     Peaks p;
     p.largest = {record_.peak, 1e3 * record_.peak_at};
     const analysis::StressPeak first = analysis::first_peak(u, r, 0.1e-3);
     if (first.found && std::isfinite(first.ratio)) p.first = analysis::PeakAt{first.ratio, 1e3 * first.displacement};
+    const auto seg = test_->interior_segments();
+    if (seg[1] > seg[0]) {
+      const analysis::StressPeak inner = analysis::first_peak(u, interior, 0.1e-3);
+      if (inner.found && std::isfinite(inner.ratio))
+        p.first_interior = analysis::PeakAt{inner.ratio, 1e3 * inner.displacement};
+    }
     if (const auto onset = analysis::onset_of_nonlinearity(u, r, 0.2e-3)) p.onset_mm = 1e3 * *onset;
     return p;
   }
@@ -444,14 +455,16 @@ class ShearRun {
     const auto& world = test.world();
     const scene::PreparationReport& prep = test.preparation();
     // Residual: the mean stress ratio over the last fifth of the shear displacement.
-    double residual = 0.0;
+    double residual = 0.0, residual_interior = 0.0;
     std::size_t n_residual = 0;
-    for (const auto& [u, r] : record_.ratios)
+    for (const auto& [u, r, i] : record_.ratios)
       if (u >= 0.8 * spec_.shear_displacement) {
         residual += r;
+        residual_interior += i;
         ++n_residual;
       }
     residual = n_residual > 0 ? residual / static_cast<double>(n_residual) : 0.0;
+    residual_interior = n_residual > 0 ? residual_interior / static_cast<double>(n_residual) : 0.0;
     if (record_.max_inertial > spec_.quasi_static_limit)
       std::cerr << "interphase: WARNING: the largest inertial number " << record_.max_inertial
                 << " exceeds quasi_static_limit = " << spec_.quasi_static_limit
@@ -492,6 +505,11 @@ class ShearRun {
     j["shear_displacement_at_first_peak_mm"] = p.first ? nlohmann::json(p.first->u_mm) : nlohmann::json(nullptr);
     j["onset_of_nonlinearity_mm"] = p.onset_mm ? nlohmann::json(*p.onset_mm) : nlohmann::json(nullptr);
     j["residual_stress_ratio"] = residual;
+    // Over the interior asperities (the first and last left out): what the leading tooth adds.
+    const bool interior = test.interior_segments()[1] > test.interior_segments()[0];
+    j["first_peak_interior_stress_ratio"] =
+        p.first_interior ? nlohmann::json(p.first_interior->ratio) : nlohmann::json(nullptr);
+    j["residual_interior_stress_ratio"] = interior ? nlohmann::json(residual_interior) : nlohmann::json(nullptr);
     j["max_dilation_mm"] = 1e3 * record_.max_dilation;
     j["max_inertial_number"] = record_.max_inertial;
     j["quasi_static_limit"] = spec_.quasi_static_limit;

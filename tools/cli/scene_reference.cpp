@@ -240,6 +240,9 @@ std::vector<TableDoc> interface_shear_tables(const scene::InterfaceShearSpec& s)
        "The rough section of the lower boundary, in D50 units.",
        {key("kind", string_t, string(choice_name(sf.kind)), "-", one_of("interface_shear.surface.kind"),
             "A regular saw-tooth, an irregular one drawn at random (from `seed`), or a measured profile (`profile`)."),
+        key("datum", string_t, string(choice_name(sf.datum)), "-", one_of("interface_shear.surface.datum"),
+            "What stands level with the dead zones: the valleys (the paper's box: the asperities rise above the dead "
+            "zones) or the tips (the asperities cut below them, so no tooth stands proud of the dead zone)."),
         key("rt_d50", number_t, number(sf.rt_d50), "D50", non_negative,
             "Asperity height R_t (the mean, for irregular)."),
         key("sw_d50", number_t, number(sf.sw_d50), "D50", positive,

@@ -40,6 +40,8 @@ const std::vector<MetricSource>& metric_sources() {
       {"peak_stress_ratio", "summary", "peak_stress_ratio"},
       {"shear_displacement_at_peak_mm", "summary", "shear_displacement_at_peak_mm"},
       {"residual_stress_ratio", "summary", "residual_stress_ratio"},
+      {"first_peak_interior_stress_ratio", "summary", "first_peak_interior_stress_ratio"},
+      {"residual_interior_stress_ratio", "summary", "residual_interior_stress_ratio"},
       {"max_dilation_mm", "summary", "max_dilation_mm"},
       {"max_inertial_number", "summary", "max_inertial_number"},
       {"onset_of_nonlinearity_mm", "summary", "onset_of_nonlinearity_mm"},

@@ -88,6 +88,7 @@ scene::InterfaceShearSpec read_interface_shear(const Ctx& c, const toml::table& 
 
   const Table sf = t.table("surface", surface_keys);
   s.surface.kind = sf.opt("kind", sf.choice(surface_kinds)).value_or(s.surface.kind);
+  s.surface.datum = sf.opt("datum", sf.choice(surface_datums)).value_or(s.surface.datum);
   num(sf, "rt_d50", s.surface.rt_d50, non_negative);
   num(sf, "sw_d50", s.surface.sw_d50, positive);
   num(sf, "sr_d50", s.surface.sr_d50, non_negative);

@@ -88,6 +88,7 @@ std::map<std::string, std::vector<std::string_view>> scene_choices() {
           {"initial_state.overlaps", names(initial_overlaps)},
           {"interface_shear.precision", names(precisions)},
           {"interface_shear.surface.kind", names(surface_kinds)},
+          {"interface_shear.surface.datum", names(surface_datums)},
           {"interface_shear.material.mass", names(body_masses)},
           {"interface_shear.contact.rolling", names(rolling_models)}};
 }
@@ -97,6 +98,7 @@ std::string_view choice_name(scene::MassModel v) { return name_of(mass_models, v
 std::string_view choice_name(scene::InitialOverlaps v) { return name_of(initial_overlaps, v); }
 std::string_view choice_name(interphase::MassModel v) { return name_of(body_masses, v); }
 std::string_view choice_name(scene::SurfaceKind v) { return name_of(surface_kinds, v); }
+std::string_view choice_name(scene::SurfaceDatum v) { return name_of(surface_datums, v); }
 std::string_view choice_name(scene::InterfaceShearSpec::Precision v) { return name_of(precisions, v); }
 
 }  // namespace interphase::cli

@@ -40,6 +40,7 @@ std::string_view choice_name(scene::MassModel v);
 std::string_view choice_name(scene::InitialOverlaps v);
 std::string_view choice_name(interphase::MassModel v);
 std::string_view choice_name(scene::SurfaceKind v);
+std::string_view choice_name(scene::SurfaceDatum v);
 std::string_view choice_name(scene::InterfaceShearSpec::Precision v);
 
 }  // namespace interphase::cli

@@ -73,9 +73,9 @@ inline constexpr std::array<std::string_view, 24> interface_keys{"length",
                                                                  "preparation",
                                                                  "precision",
                                                                  "skin_d50"};
-inline constexpr std::array<std::string_view, 11> surface_keys{
-    "kind",         "rt_d50",         "sw_d50", "sr_d50", "apex",   "height_spread",
-    "width_spread", "spacing_spread", "skew",   "seed",   "profile"};
+inline constexpr std::array<std::string_view, 12> surface_keys{
+    "kind",          "datum",        "rt_d50",         "sw_d50", "sr_d50", "apex",
+    "height_spread", "width_spread", "spacing_spread", "skew",   "seed",   "profile"};
 inline constexpr std::array<std::string_view, 4> sample_keys{"d_min", "d_max", "seed", "porosity"};
 inline constexpr std::array<std::string_view, 4> is_material_keys{"density", "shear_modulus", "poisson", "mass"};
 inline constexpr std::array<Choice<scene::InterfaceShearSpec::Precision>, 2> precisions{
@@ -91,6 +91,8 @@ inline constexpr std::array<std::string_view, 10> preparation_keys{
     "initial_radius_fraction", "growth_per_step",   "growth_porosity",         "jamming_stress_fraction",
     "inertial_number",         "expected_porosity", "expansion_stress_factor", "consolidation_tolerance",
     "unbalanced_force_limit",  "max_steps"};
+inline constexpr std::array<Choice<scene::SurfaceDatum>, 2> surface_datums{
+    {{"valleys", scene::SurfaceDatum::valleys}, {"tips", scene::SurfaceDatum::tips}}};
 inline constexpr std::array<Choice<scene::SurfaceKind>, 3> surface_kinds{{{"regular", scene::SurfaceKind::regular},
                                                                           {"irregular", scene::SurfaceKind::irregular},
                                                                           {"measured", scene::SurfaceKind::measured}}};

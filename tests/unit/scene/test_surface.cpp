@@ -3,8 +3,10 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
+#include <vector>
 
 #include <interphase/core/scene/surface.hpp>
 
@@ -36,6 +38,33 @@ TEST_CASE("A regular saw-tooth has exactly the asked height, width and spacing",
   const auto whole = static_cast<std::size_t>(std::floor((length + sr * d50) / ((sw + sr) * d50) + 1e-9));
   CHECK(peaks == whole);
   for (std::size_t k = 1; k < p.size(); ++k) CHECK(p.x[k] > p.x[k - 1]);
+}
+
+TEST_CASE("The interior asperities leave out the first and the last tooth", "[scene]") {
+  const double d50 = 0.7e-3;
+  const double sr = GENERATE(0.0, 1.0);
+  // Ten teeth 2 D50 wide (S_r apart): segment j joins points j - 1 and j.
+  const Profile p = regular_saw_tooth({d50, 2.0 * d50, sr * d50, 0.5}, 0.0, 10 * 2.0 * d50 + 9 * sr * d50);
+  const auto seg = interior_of(p.y);
+  INFO("S_r/D50 = " << sr);
+  // The interior runs from the valley after the first tip to the valley before the last.
+  REQUIRE(seg[1] > seg[0]);
+  const std::size_t from = seg[0] - 1, to = seg[1] - 1;  // its first and last point
+  CHECK(p.y[from] == 0.0);
+  CHECK(p.y[to] == 0.0);
+  CHECK_THAT(p.x[from], within_rel(2.0 * d50, 1e-9));
+  CHECK_THAT(p.x[to], within_rel(9 * 2.0 * d50 + (sr > 0.0 ? 9 : 0) * sr * d50, 1e-9));
+  std::size_t tips = 0;
+  for (std::size_t k = from; k <= to; ++k) tips += p.y[k] > 0.0;
+  CHECK(tips == 8);
+  // Shifted down so the tips sit at 0 (datum = "tips"), the same segments.
+  std::vector<double> lowered = p.y;
+  for (double& y : lowered) y -= d50;
+  CHECK(interior_of(lowered) == seg);
+  // Two teeth have no interior one; a flat profile has none.
+  CHECK(interior_of(regular_saw_tooth({d50, 2.0 * d50, 0.0, 0.5}, 0.0, 4.0 * d50).y) ==
+        std::array<std::size_t, 2>{0, 0});
+  CHECK(interior_of(std::vector<double>{0.0, 0.0, 0.0}) == std::array<std::size_t, 2>{0, 0});
 }
 
 TEST_CASE("Roughness numbers match hand computations", "[scene]") {
