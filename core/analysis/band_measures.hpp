@@ -35,6 +35,7 @@
 #include <Eigen/QR>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -115,6 +116,21 @@ struct LinearFit {
   f.coefficients = qr.solve(v);
   f.sse = (basis * f.coefficients - v).squaredNorm();
   return f;
+}
+
+/// Least squares of the bins' v over three functions of z, `basis(z)` giving their values.
+template <class Basis>
+[[nodiscard]] LinearFit fit_bins(const std::vector<ColumnBin>& b, Basis&& basis) {
+  const auto n = static_cast<Eigen::Index>(b.size());
+  Eigen::MatrixXd m(n, 3);
+  Eigen::VectorXd v(n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const ColumnBin& bin = b[static_cast<std::size_t>(k)];
+    const std::array<double, 3> row = basis(bin.z);
+    m(k, 0) = row[0], m(k, 1) = row[1], m(k, 2) = row[2];
+    v(k) = bin.v;
+  }
+  return least_squares(m, v);
 }
 
 /// Minimises a function of one variable on [lo, hi]: a scan of `n` log-spaced points, then a
@@ -209,16 +225,8 @@ inline void decay_heights(std::span<const ColumnBin> bins, const BandMeasureOpti
     f.thickness.reason = "fewer than 6 bins above the tips";
     return f;
   }
-  const auto n = static_cast<Eigen::Index>(b.size());
-  Eigen::VectorXd v(n);
-  for (Eigen::Index k = 0; k < n; ++k) v(k) = b[static_cast<std::size_t>(k)].v;
   const auto fit_at = [&](double w) {
-    Eigen::MatrixXd basis(n, 3);
-    for (Eigen::Index k = 0; k < n; ++k) {
-      const double z = b[static_cast<std::size_t>(k)].z;
-      basis(k, 0) = 1.0, basis(k, 1) = z, basis(k, 2) = 1.0 - std::tanh(z / w);
-    }
-    return detail::least_squares(basis, v);
+    return detail::fit_bins(b, [w](double z) { return std::array{1.0, z, 1.0 - std::tanh(z / w)}; });
   };
   const double top = b.back().z, lo = 0.1, hi = std::max(top, 1.0);
   const double w = detail::minimise_log_scan([&](double x) { return fit_at(x).sse; }, lo, hi);
@@ -230,7 +238,7 @@ inline void decay_heights(std::span<const ColumnBin> bins, const BandMeasureOpti
   f.w_d50 = w;
   f.far_slope = best.coefficients(1);
   f.amplitude = best.coefficients(2);
-  f.rms = std::sqrt(best.sse / static_cast<double>(n));
+  f.rms = std::sqrt(best.sse / static_cast<double>(b.size()));
   if (w <= 1.01 * lo || w >= 0.99 * hi)
     f.thickness.reason = "the fitted width lies at the end of its range (" + detail::text(w) + " D50)";
   else if (!(f.amplitude >= o.min_drop))
@@ -249,16 +257,10 @@ inline void decay_heights(std::span<const ColumnBin> bins, const BandMeasureOpti
     f.knee.reason = "fewer than 6 bins above the tips";
     return f;
   }
-  const auto n = static_cast<Eigen::Index>(b.size());
-  Eigen::VectorXd v(n);
-  for (Eigen::Index k = 0; k < n; ++k) v(k) = b[static_cast<std::size_t>(k)].v;
   const auto fit_at = [&](double knee) {
-    Eigen::MatrixXd basis(n, 3);
-    for (Eigen::Index k = 0; k < n; ++k) {
-      const double dz = b[static_cast<std::size_t>(k)].z - knee;
-      basis(k, 0) = 1.0, basis(k, 1) = std::min(dz, 0.0), basis(k, 2) = std::max(dz, 0.0);
-    }
-    return detail::least_squares(basis, v);
+    return detail::fit_bins(b, [knee](double z) {
+      return std::array{1.0, std::min(z - knee, 0.0), std::max(z - knee, 0.0)};
+    });
   };
   // Every knee from the second bin to the third from the top, a twentieth of a bin apart: each
   // line has at least two bins (the sum of squares is not smooth enough in the knee for a
@@ -274,7 +276,7 @@ inline void decay_heights(std::span<const ColumnBin> bins, const BandMeasureOpti
   const detail::LinearFit best = fit_at(best_knee);
   f.band_slope = best.coefficients(1);
   f.upper_slope = best.coefficients(2);
-  f.rms = std::sqrt(best_sse / static_cast<double>(n));
+  f.rms = std::sqrt(best_sse / static_cast<double>(b.size()));
   if (!(f.band_slope < f.upper_slope && f.band_slope < 0.0))
     f.knee.reason = "no band: the profile is not steeper below the knee than above it";
   else
