@@ -6,9 +6,11 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <span>
 #include <stdexcept>
+#include <vector>
 
 namespace interphase::analysis {
 
@@ -109,6 +111,30 @@ inline EnsembleSummary summarize(std::span<const double> values) {
   for (const double v : values) squares += (v - s.mean) * (v - s.mean);
   s.sd = std::sqrt(squares / static_cast<double>(s.n - 1));
   s.ci95 = student_t_quantile(0.975, static_cast<double>(s.n - 1)) * *s.sd / std::sqrt(static_cast<double>(s.n));
+  return s;
+}
+
+/// The summary of axial angles in degrees (a band's orientation: theta and theta + 180 are one
+/// line, so values near +90 and -90 lie close together). The mean direction is the doubled-angle
+/// mean, half of atan2(sum sin 2 theta, sum cos 2 theta); each value's deviation from it is
+/// taken in (-90, 90], and the summary is that of the deviations, shifted back by the mean
+/// direction and wrapped into (-90, 90]. For values that do not straddle +-90 it is the plain
+/// summary. The spread stays meaningful while the deviations are well inside +-90.
+inline EnsembleSummary summarize_axial(std::span<const double> degrees) {
+  if (degrees.empty()) return summarize(degrees);
+  const double to_rad = std::numbers::pi / 180.0;
+  double sx = 0.0, sy = 0.0;
+  for (const double a : degrees) sx += std::cos(2.0 * a * to_rad), sy += std::sin(2.0 * a * to_rad);
+  const double direction = 0.5 * std::atan2(sy, sx) / to_rad;
+  const auto wrap = [](double a) {
+    while (a > 90.0) a -= 180.0;
+    while (a <= -90.0) a += 180.0;
+    return a;
+  };
+  std::vector<double> deviations;
+  for (const double a : degrees) deviations.push_back(wrap(a - direction));
+  EnsembleSummary s = summarize(deviations);
+  s.mean = wrap(s.mean + direction);
   return s;
 }
 

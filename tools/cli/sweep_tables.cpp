@@ -25,6 +25,7 @@ struct MetricSource {
   const char* name;
   const char* file;  // "summary" or "bands"
   const char* path;
+  bool axial = false;  // a band's orientation in degrees: averaged as an axis (summarize_axial)
 };
 
 const std::vector<MetricSource>& metric_sources() {
@@ -60,11 +61,11 @@ const std::vector<MetricSource>& metric_sources() {
       {"band_strain_strips_p90_d50", "bands", "band_measures.strain.strips.p90_d50"},
       {"band_valley_depth_d50", "bands", "band_measures.valley_depth_d50"},
       {"localisation_mm", "bands", "localisation.first_snapshot_mm"},
-      {"s2_theta_deg", "bands", "orientations.S2.theta_deg"},
-      {"s1_right_theta_deg", "bands", "orientations.rupture_right.theta_deg"},
-      {"s1_left_theta_deg", "bands", "orientations.rupture_left.theta_deg"},
-      {"s1_right_0_5mm_theta_deg", "bands", "first_ruptures.right.theta_deg"},
-      {"s1_left_0_5mm_theta_deg", "bands", "first_ruptures.left.theta_deg"},
+      {"s2_theta_deg", "bands", "orientations.S2.theta_deg", true},
+      {"s1_right_theta_deg", "bands", "orientations.rupture_right.theta_deg", true},
+      {"s1_left_theta_deg", "bands", "orientations.rupture_left.theta_deg", true},
+      {"s1_right_0_5mm_theta_deg", "bands", "first_ruptures.right.theta_deg", true},
+      {"s1_left_0_5mm_theta_deg", "bands", "first_ruptures.left.theta_deg", true},
       {"phi_p_deg", "bands", "theory.phi_p_deg"},
       {"psi_p_deg", "bands", "theory.lower_half.psi_p_deg"},
       {"beta_deg", "bands", "theory.lower_half.beta_deg"},
@@ -200,7 +201,7 @@ std::vector<EnsembleResult> ensembles_of(const Sweep& sweep, const std::vector<R
       std::vector<double> values;
       for (const auto* r : list)
         if (r->finished() && r->metrics[m]) values.push_back(*r->metrics[m]);
-      e.metrics.push_back(analysis::summarize(values));
+      e.metrics.push_back(metric_sources()[m].axial ? analysis::summarize_axial(values) : analysis::summarize(values));
     }
   }
   return ensembles;

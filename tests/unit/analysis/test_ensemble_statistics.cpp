@@ -63,6 +63,26 @@ TEST_CASE("An ensemble's mean, standard deviation and 95 % interval", "[analysis
   CHECK(analysis::summarize(std::vector<double>{}).n == 0);
 }
 
+TEST_CASE("Band orientations are averaged as axes: +89 and -89 degrees lie 2 degrees apart", "[analysis]") {
+  // Away from +-90 the axial summary is the plain one.
+  const std::vector<double> plain{10.0, 14.0, 12.0, 16.0};
+  const auto a = analysis::summarize_axial(plain), b = analysis::summarize(plain);
+  CHECK_THAT(a.mean, within_abs(b.mean, 1e-12));
+  CHECK_THAT(*a.sd, within_abs(*b.sd, 1e-12));
+  // Across +-90: 88, 89, -89 and -88 are four nearly vertical axes about 90 (or -90).
+  const std::vector<double> vertical{88.0, 89.0, -89.0, -88.0};
+  const auto v = analysis::summarize_axial(vertical);
+  CHECK_THAT(std::abs(v.mean), within_abs(90.0, 1e-9));
+  CHECK_THAT(*v.sd, within_rel(std::sqrt((4.0 + 1.0 + 1.0 + 4.0) / 3.0), 1e-9));
+  // The plain mean would put them at 0, horizontal, with a spread of about 100 degrees.
+  CHECK(std::abs(analysis::summarize(vertical).mean) < 1e-12);
+  // Off-centre: 80, 85 and -85 average to 86.7 with deviations -6.7, -1.7 and 8.3.
+  const std::vector<double> skewed{80.0, 85.0, -85.0};
+  const auto k = analysis::summarize_axial(skewed);
+  CHECK_THAT(k.mean, within_abs((80.0 + 85.0 + 95.0) / 3.0, 1e-9));
+  CHECK(analysis::summarize_axial(std::vector<double>{}).n == 0);
+}
+
 TEST_CASE("A verdict agrees, disagrees or cannot be decided from the interval", "[analysis]") {
   const analysis::PaperValue saturation{0.63, 0.63, 0.02};
   const auto of = [](double mean, double ci, std::size_t n = 8) {
