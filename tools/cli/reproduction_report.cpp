@@ -199,6 +199,14 @@ class Study {
  public:
   Study(const fs::path& dir, std::map<std::string, SweepData> sweeps) : dir_(dir), sweeps_(std::move(sweeps)) {}
 
+  /// A Markdown image of a sweep's figure, relative to the report, if it was drawn.
+  std::string figure(const std::string& sweep_name, const std::string& png) const {
+    const SweepData* d = sweep(sweep_name);
+    if (d == nullptr || !fs::exists(d->dir / "figures" / png)) return "";
+    const std::string path = fs::relative(d->dir / "figures" / png, dir_).generic_string();
+    return "![" + sweep_name + ": " + png + "](" + path + ")\n\n";
+  }
+
   const SweepData* sweep(const std::string& name) const {
     const auto it = sweeps_.find(name);
     return it == sweeps_.end() ? nullptr : &it->second;
@@ -344,6 +352,7 @@ class Study {
     r.md << "\n";
     if (fs::exists(dir_ / "figures" / "table31_peaks.png"))
       r.md << "![table31_peaks.png](figures/table31_peaks.png)\n\n";
+    r.md << figure("group-1", "sweep_peak.png");
   }
 
   void thickness(Report& r) const {
@@ -405,7 +414,7 @@ class Study {
       r.md << "- Simulation " << label << ", column 9: " << r.sentence(column)
            << "; strain field: " << r.sentence(strain) << ".\n";
     }
-    r.md << "\n";
+    r.md << "\n" << figure("group-1", "sweep_thickness.png") << figure("group-1", "sweep_column9.png");
   }
 
   void height(Report& r) const {
@@ -446,6 +455,7 @@ class Study {
       r.md << "- The band of the 50 and 60 D50 samples minus that of the 30 D50 sample, per sample: " << r.sentence(f)
            << ".\n\n";
     }
+    r.md << figure("height", "sweep_column9.png");
   }
 
   void orientations(Report& r) const {
