@@ -453,9 +453,24 @@ class Study {
                                 {},
                                 1});
       r.md << "- The band of the 50 and 60 D50 samples minus that of the 30 D50 sample, per sample: " << r.sentence(f)
-           << ".\n\n";
+           << ".\n";
     }
-    r.md << figure("height", "sweep_column9.png");
+    // The other half of the claim: from 40 D50 on the band has its full thickness, so the 60 D50
+    // sample's band is the 40 D50 sample's (to the reading of a band edge).
+    const EnsembleResult* at_40 = find_case(h, {{"height", 0.028}});
+    if (at_40 && tall_b) {
+      const Finding& f = r.add({"height_full_d50",
+                                "Band at 60 D50 of height minus the band at 40 D50 (10 % decay)",
+                                "predicted",
+                                "height, band_column_decay_10_d50, per sample",
+                                {0.0, 0.0, thickness_reading},
+                                summary_of(paired(*h, *tall_b, decay, *at_40, decay)),
+                                {},
+                                1});
+      r.md << "- Full thickness from 40 D50 on (the 60 D50 sample's band minus the 40 D50 sample's, per sample): "
+           << r.sentence(f) << ".\n";
+    }
+    r.md << "\n" << figure("height", "sweep_column9.png");
   }
 
   void orientations(Report& r) const {
