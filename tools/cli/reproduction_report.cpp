@@ -738,10 +738,9 @@ int write_reproduction_report(const fs::path& dir, std::ostream& out) {
     const json j = try_read_json_file<json>(sub / "sweep.json");
     if (!j.is_object()) throw InputError((sub / "sweep.json").string() + ": not valid JSON");
     SweepData d{sweep_from_json(j, (sub / "sweep.json").string()), sub, {}, {}};
-    d.runs = read_run_results(d.sweep, sub);
-    d.ensembles = ensembles_of(d.sweep, d.runs);
-    io::write_file_atomically(sub / "summary.csv", summary_csv(d.sweep, d.runs));
-    io::write_file_atomically(sub / "ensemble.csv", ensemble_csv(d.sweep, d.ensembles));
+    SweepTables tables = write_sweep_tables(d.sweep, sub);
+    d.runs = std::move(tables.runs);
+    d.ensembles = std::move(tables.ensembles);
     out << "collected " << sub.string() << "\n";
     const std::string name = d.sweep.name;
     if (const auto it = sweeps.find(name); it != sweeps.end())

@@ -160,18 +160,9 @@ CaseProgress progress_of(const std::vector<SweepRun>& runs, const fs::path& out,
 
 // ---- summary.csv, ensemble.csv -------------------------------------------------------------
 
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (const char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
 /// summary.csv, ensemble.csv and, unless told not to, the sweep's figures.
 void collect(const Sweep& sweep, const fs::path& out, bool figures, std::ostream& report) {
-  const auto runs = read_run_results(sweep, out);
-  io::write_file_atomically(out / "summary.csv", summary_csv(sweep, runs));
-  io::write_file_atomically(out / "ensemble.csv", ensemble_csv(sweep, ensembles_of(sweep, runs)));
+  (void)write_sweep_tables(sweep, out);
   report << "wrote " << (out / "summary.csv").string() << " and " << (out / "ensemble.csv").string() << "\n";
   if (figures) run_plot_script("sweep.py", out, report);
 }

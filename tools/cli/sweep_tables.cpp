@@ -7,6 +7,7 @@
 #include <map>
 #include <string_view>
 
+#include "interphase/core/io/atomic_file.hpp"
 #include "interphase/core/io/snapshot.hpp"
 #include "json_file.hpp"
 #include "run_layout.hpp"
@@ -102,13 +103,6 @@ std::string value_cell(const std::string& literal) {
   return literal;
 }
 
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (const char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
 /// Appends ",cell" to a CSV line.
 void add_cell(std::string& line, std::string_view cell) {
   line += ',';
@@ -126,6 +120,22 @@ std::vector<std::size_t> ensemble_key_positions(const Sweep& sweep) {
 }  // namespace
 
 fs::path run_dir(const fs::path& out, const SweepRun& run) { return out / "cases" / run.name; }
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (const char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+SweepTables write_sweep_tables(const Sweep& sweep, const fs::path& out) {
+  SweepTables t;
+  t.runs = read_run_results(sweep, out);
+  t.ensembles = ensembles_of(sweep, t.runs);
+  io::write_file_atomically(out / "summary.csv", summary_csv(sweep, t.runs));
+  io::write_file_atomically(out / "ensemble.csv", ensemble_csv(sweep, t.ensembles));
+  return t;
+}
 
 RunState state_of(const fs::path& dir) {
   if (fs::exists(dir / "checkpoint.bin")) return RunState::interrupted;

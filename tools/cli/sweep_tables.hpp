@@ -55,6 +55,18 @@ std::vector<EnsembleResult> ensembles_of(const Sweep& sweep, const std::vector<R
 /// The varied keys an ensemble is named by: the sweep's, less the sample seed.
 std::vector<std::string> ensemble_keys(const Sweep& sweep);
 
+/// A CSV field, quoted where it holds a comma, a quote or a newline.
+std::string csv_field(const std::string& s);
+
+/// The runs' results and their ensembles, as the tables below give them.
+struct SweepTables {
+  std::vector<RunResult> runs;
+  std::vector<EnsembleResult> ensembles;
+};
+
+/// Reads every run of the sweep in `out` and writes out/summary.csv and out/ensemble.csv.
+SweepTables write_sweep_tables(const Sweep& sweep, const std::filesystem::path& out);
+
 /// DIR/summary.csv: case (the run's directory), the varied keys, replicate, seed, status, then
 /// the metrics (empty cells where a run has not finished or did not find one).
 std::string summary_csv(const Sweep& sweep, const std::vector<RunResult>& runs);
