@@ -619,13 +619,32 @@ class Study {
                                    summary_of(paired(*g, *valleys, first, *valleys, inner)),
                                    {},
                                    3});
-      r.md << "- " << at << ": valleys minus tips " << with_interval(blade.engine, 3) << " ("
-           << an::describe(blade.verdict, 3) << " with no effect, ± 0.01); all asperities minus the interior ones "
-           << with_interval(ends.engine, 3) << " (" << an::describe(ends.verdict, 3) << " with no effect).\n";
+      r.md << "- " << at << ": valleys minus tips " << with_interval(blade.engine, 3)
+           << " (against no effect, ± 0.01: " << an::describe(blade.verdict, 3)
+           << "); all asperities minus the interior ones " << with_interval(ends.engine, 3) << " ("
+           << an::describe(ends.verdict, 3) << ").\n";
     }
-    r.md << "\nA difference that \"disagrees\" with no effect is an effect: its size, set against the gap "
-            "between the engine's saturation and the paper's, is the part of the gap the leading tooth "
-            "explains.\n\n";
+    // The interior asperities' saturation: their first peak on R_t = 3 and 5 D50, sample by sample.
+    if (const EnsembleResult* three = of(3.0, "valleys"), *five = of(5.0, "valleys"); three && five) {
+      const auto a = by_replicate(*g, *three, inner), b = by_replicate(*g, *five, inner);
+      std::vector<double> saturation;
+      for (const auto& [rep, v] : a)
+        if (b.count(rep)) saturation.push_back(0.5 * (v + b.at(rep)));
+      const Finding& f = r.add({"interior_saturation",
+                                "Saturation over the interior asperities (R_t = 3 and 5 D50)",
+                                "test",
+                                "geometry, first_peak_interior_stress_ratio, per sample",
+                                {0.63, 0.63, stress_ratio_reading},
+                                summary_of(saturation),
+                                {},
+                                3});
+      r.md << "- The interior asperities' first peak on R_t = 3 and 5 D50, against the paper's saturation: "
+           << r.sentence(f) << ".\n";
+    }
+    r.md << "\nA difference that disagrees with no effect is an effect: its size, set against the gap between the "
+            "engine's saturation and the paper's, is the part of the gap the end teeth explain. The interior "
+            "asperities' own first peak, set against the paper's 0.63, says whether the sample's strength away "
+            "from the ends saturates where the paper's does.\n\n";
   }
 
   void rate(Report& r) const {
