@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <limits>
 #include <map>
 #include <optional>
@@ -87,8 +88,6 @@ std::map<int, double> by_replicate(const SweepData& d, const EnsembleResult& e, 
   return out;
 }
 
-an::EnsembleSummary summary_of(const std::vector<double>& v) { return an::summarize(v); }
-
 /// a's metric ma minus b's metric mb, sample by sample (the replicates of one number share
 /// their grain seed, so the difference is paired), over the samples both gave.
 std::vector<double> paired(const SweepData& d, const EnsembleResult& a, std::size_t ma, const EnsembleResult& b,
@@ -140,7 +139,7 @@ struct Finding {
 };
 
 struct Report {
-  std::vector<Finding> findings;
+  std::deque<Finding> findings;  ///< a deque: add() hands out references that later adds must not move
   std::ostringstream md;
 
   const Finding& add(Finding f) {
@@ -264,7 +263,7 @@ class Study {
                                    "predicted",
                                    "group-1, R_t = 1 D50, per sample",
                                    {0.0, inf, 0.0},
-                                   summary_of(lead),
+                                   an::summarize(lead),
                                    {},
                                    2});
     r.md << "- Localisation at about 0.5 mm: " << r.sentence(when) << ".\n"
@@ -317,7 +316,7 @@ class Study {
                                   "predicted",
                                   "group-1, per sample",
                                   {0.63, 0.63, stress_ratio_reading},
-                                  summary_of(saturation),
+                                  an::summarize(saturation),
                                   {},
                                   3});
         r.md << "- Saturation (the mean first peak of R_t = 2, 3 and 5 D50, per sample): " << r.sentence(f) << ".\n";
@@ -449,7 +448,7 @@ class Study {
                                 "predicted",
                                 "height, band_column_decay_10_d50, per sample",
                                 {0.0, inf, 0.0},
-                                summary_of(gain),
+                                an::summarize(gain),
                                 {},
                                 1});
       r.md << "- The band of the 50 and 60 D50 samples minus that of the 30 D50 sample, per sample: " << r.sentence(f)
@@ -464,7 +463,7 @@ class Study {
                                 "predicted",
                                 "height, band_column_decay_10_d50, per sample",
                                 {0.0, 0.0, thickness_reading},
-                                summary_of(paired(*h, *tall_b, decay, *at_40, decay)),
+                                an::summarize(paired(*h, *tall_b, decay, *at_40, decay)),
                                 {},
                                 1});
       r.md << "- Full thickness from 40 D50 on (the 60 D50 sample's band minus the 40 D50 sample's, per sample): "
@@ -608,7 +607,7 @@ class Study {
                                     "test",
                                     "geometry, per sample",
                                     {0.0, 0.0, 0.01},
-                                    summary_of(paired(*g, *valleys, first, *tips, first)),
+                                    an::summarize(paired(*g, *valleys, first, *tips, first)),
                                     {},
                                     3});
       const Finding& ends = r.add({"tooth_interior_" + number(rt, 0),
@@ -616,7 +615,7 @@ class Study {
                                    "test",
                                    "geometry, valleys datum, per sample",
                                    {0.0, 0.0, 0.01},
-                                   summary_of(paired(*g, *valleys, first, *valleys, inner)),
+                                   an::summarize(paired(*g, *valleys, first, *valleys, inner)),
                                    {},
                                    3});
       r.md << "- " << at << ": valleys minus tips " << with_interval(blade.engine, 3)
@@ -635,7 +634,7 @@ class Study {
                                 "test",
                                 "geometry, first_peak_interior_stress_ratio, per sample",
                                 {0.63, 0.63, stress_ratio_reading},
-                                summary_of(saturation),
+                                an::summarize(saturation),
                                 {},
                                 3});
       r.md << "- The interior asperities' first peak on R_t = 3 and 5 D50, against the paper's saturation: "
@@ -671,7 +670,7 @@ class Study {
                                 "test",
                                 std::string("rate, ") + key + ", per sample",
                                 {0.0, 0.0, tolerance},
-                                summary_of(paired(*d, *slow, m, *fast, m)),
+                                an::summarize(paired(*d, *slow, m, *fast, m)),
                                 {},
                                 digits});
       r.md << "- " << what << ": " << with_interval(fast->metrics[m], digits) << " at 5e-4, "
