@@ -21,6 +21,10 @@
 //     snapshots that bracket the peak (the first at or beyond it and the one before, or the
 //     start of shearing), over the configuration at the first of them: the mobilised values
 //     at peak that Eqs. 3-5 to 3-10 take. phi_p = atan(peak stress ratio).
+//   - The two strain methods are compared on the rupture bands at 0.5 to 1 mm
+//     (method_sharpness.hpp): each band found by the nearest method on the study's grid gives
+//     the line across which both methods' widths are measured, on that grid and on one of half
+//     its spacing, so that the grid's own blur can be told from the method's.
 //   - Strain fields are computed inside the sample only: above the rough surface (its profile
 //     at rest, shifted with the lower boundary for the increment) or above the base.
 #pragma once
@@ -39,6 +43,7 @@
 #include "band_measures.hpp"
 #include "interphase/core/io/snapshot_data.hpp"
 #include "interphase/core/strain/strain.hpp"
+#include "method_sharpness.hpp"
 #include "shear_band.hpp"
 
 namespace interphase::analysis {
@@ -53,6 +58,10 @@ inline constexpr double paper_column_stage_mm = 2.0;
 
 /// The paper's stage for the first ruptures S1 at both ends (Figure 3.6a, section 3.4.2).
 inline constexpr double paper_first_ruptures_mm = 0.5;
+
+/// The stages where the two strain methods' rupture bands are compared (method_sharpness.hpp):
+/// the first ruptures, 0.5 to 1 mm, before S2 joins them up.
+inline constexpr double sharpness_from_mm = 0.5, sharpness_to_mm = 1.0;
 
 /// One row of the run's particle column table (columns.csv): a particle of a column at a
 /// snapshot, lengths in mm.
@@ -95,6 +104,7 @@ struct BandStudyOptions {
   std::optional<double> thickness_mm;  ///< the snapshot for the thickness; empty: the rule above
   BandOptions thresholds;              ///< shear_band.hpp's thresholds
   BandMeasureOptions measures;         ///< band_measures.hpp's
+  CrossProfileOptions cross_profile;   ///< method_sharpness.hpp's
 };
 
 /// Which of the record's peaks the study used.
@@ -112,6 +122,9 @@ struct SnapshotBands {
   Mound mound;
   BandAxis s2;
   RuptureBand left, right;
+  /// Between sharpness_from_mm and sharpness_to_mm: the rupture bands found at either end
+  /// (left first), each method's width across them.
+  std::vector<BandSharpness> sharpness;
 };
 
 /// One row of the paper's orientation tables (3.2 for S2, 3.3 for the right end): the observed
@@ -149,6 +162,9 @@ struct BandStudy {
   /// least min_contrast times the far field's): where localisation is first seen.
   std::optional<std::size_t> first_localised;
   std::optional<std::size_t> first_ruptures;  ///< the snapshot at 0.5 mm, if the record has one
+  /// The methods' mean widths across the rupture bands of every snapshot from
+  /// sharpness_from_mm to sharpness_to_mm, on the study's grid and on half its spacing.
+  MeanWidths sharpness_study_grid, sharpness_half_grid;
   double increment_from_mm = 0.0, increment_to_mm = 0.0;
   strain::StrainField increment;  ///< small strain between the snapshots bracketing the peak
   double phi_deg = 0.0;           ///< phi_p
@@ -215,6 +231,34 @@ namespace detail {
     return std::abs(a.second - observed.theta_deg) < std::abs(b.second - observed.theta_deg);
   });
   return best->first;
+}
+
+/// Each method's width across the rupture bands of snapshot `b` (found by the nearest method
+/// on the study's grid), on the study's grid and on one of half its spacing.
+[[nodiscard]] inline std::vector<BandSharpness> sharpness_of(const SnapshotBands& b, const strain::Particles& p0,
+                                                             const io::Snapshot& at, const strain::Polygon& inside,
+                                                             const BandFrame& frame, const BandStudyOptions& options) {
+  std::vector<BandSharpness> out;
+  for (const auto& [name, rupture] : {std::pair{"S1 left end", &b.left}, std::pair{"S1 right end", &b.right}})
+    if (rupture->band.found) out.push_back({name, line_of(rupture->band, frame.d50), {}, {}});
+  if (out.empty()) return out;
+  const strain::Particles q = strain::particles_of(at);
+  const double h = 0.5 * options.spacing_d50 * frame.d50;
+  const strain::Grid half = strain::grid_over(strain::extent_of(p0), h, h);
+  const strain::StrainField near =
+      strain::compute_strain<strain::GreenStrain>(p0, q, half, strain::NearestRatio{}, inside);
+  const strain::StrainField mls =
+      strain::compute_strain<strain::GreenStrain>(p0, q, half, strain::OSullivan2003{}, inside);
+  const auto widths = [&](double spacing_d50, const strain::StrainField& fn, const strain::StrainField& fo,
+                          const BandLine& line) {
+    return MethodWidths{spacing_d50, cross_profile(fn, line, frame.d50, options.cross_profile),
+                        cross_profile(fo, line, frame.d50, options.cross_profile)};
+  };
+  for (auto& band : out) {
+    band.study_grid = widths(options.spacing_d50, b.nearest, b.osullivan, band.line);
+    band.half_grid = widths(0.5 * options.spacing_d50, near, mls, band.line);
+  }
+  return out;
 }
 
 }  // namespace detail
@@ -308,12 +352,19 @@ namespace detail {
     b.s2 = s2_orientation(b.nearest, b.strain, frame, o);
     b.left = rupture_orientation(b.nearest, b.strain, frame, SurfaceEnd::left, o);
     b.right = rupture_orientation(b.nearest, b.strain, frame, SurfaceEnd::right, o);
+    if (s.u_mm >= sharpness_from_mm - same_snapshot_mm && s.u_mm <= sharpness_to_mm + same_snapshot_mm)
+      b.sharpness = detail::sharpness_of(b, p0, s.particles, inside, frame, options);
     out.snapshots.push_back(std::move(b));
   }
   if (record.final) out.final = total(record.final->particles);
   for (std::size_t k = 0; k < out.snapshots.size() && !out.first_localised; ++k)
     if (out.snapshots[k].strain.found()) out.first_localised = k;
   out.first_ruptures = snapshot_at(snaps, paper_first_ruptures_mm);
+  std::vector<MethodWidths> study_grid, half_grid;
+  for (const auto& b : out.snapshots)
+    for (const auto& band : b.sharpness) study_grid.push_back(band.study_grid), half_grid.push_back(band.half_grid);
+  out.sharpness_study_grid = mean_widths(study_grid);
+  out.sharpness_half_grid = mean_widths(half_grid);
 
   // Theory inputs: the small-strain increment between the snapshots bracketing the peak, over
   // the configuration at the first of them, where the surface has moved left by

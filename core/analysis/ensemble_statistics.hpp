@@ -138,4 +138,58 @@ inline EnsembleSummary summarize_axial(std::span<const double> degrees) {
   return s;
 }
 
+/// A straight line y = intercept + slope x fitted by least squares to n points, with the 95 %
+/// intervals (Student's t, n - 2 degrees of freedom) of its slope and of its mean at any x:
+/// how a measure varies across an ensemble of settings, and what it is expected to be at one.
+struct LineFit {
+  std::size_t n = 0;
+  double slope = std::numeric_limits<double>::quiet_NaN(), intercept = std::numeric_limits<double>::quiet_NaN();
+  double x_mean = 0.0, sxx = 0.0;                                 ///< the mean of x and the sum of (x - x_mean)^2
+  double residual_sd = std::numeric_limits<double>::quiet_NaN();  ///< sqrt(sum of squared residuals / (n - 2))
+
+  /// The slope with its interval (no interval below three points).
+  [[nodiscard]] EnsembleSummary slope_summary() const {
+    EnsembleSummary s{n, slope, std::nullopt, std::nullopt};
+    if (n > 2) s.ci95 = student_t_quantile(0.975, static_cast<double>(n - 2)) * residual_sd / std::sqrt(sxx);
+    return s;
+  }
+  /// The line's mean at x with its interval: t s sqrt(1/n + (x - x_mean)^2 / sxx).
+  [[nodiscard]] EnsembleSummary at(double x) const {
+    EnsembleSummary s{n, intercept + slope * x, std::nullopt, std::nullopt};
+    if (n > 2) {
+      s.sd = residual_sd;
+      s.ci95 = student_t_quantile(0.975, static_cast<double>(n - 2)) * residual_sd *
+               std::sqrt(1.0 / static_cast<double>(n) + (x - x_mean) * (x - x_mean) / sxx);
+    }
+    return s;
+  }
+};
+
+/// The least-squares line through (x[k], y[k]). Throws std::invalid_argument for spans of
+/// different sizes, fewer than two points, or x all equal.
+inline LineFit fit_line(std::span<const double> x, std::span<const double> y) {
+  if (x.size() != y.size()) throw std::invalid_argument("fit_line: x and y must have equal sizes");
+  if (x.size() < 2) throw std::invalid_argument("fit_line: at least two points are needed");
+  LineFit f;
+  f.n = x.size();
+  const double nd = static_cast<double>(f.n);
+  double ym = 0.0;
+  for (std::size_t k = 0; k < f.n; ++k) f.x_mean += x[k] / nd, ym += y[k] / nd;
+  double sxy = 0.0;
+  for (std::size_t k = 0; k < f.n; ++k)
+    f.sxx += (x[k] - f.x_mean) * (x[k] - f.x_mean), sxy += (x[k] - f.x_mean) * (y[k] - ym);
+  if (!(f.sxx > 0.0)) throw std::invalid_argument("fit_line: the x values are all equal");
+  f.slope = sxy / f.sxx;
+  f.intercept = ym - f.slope * f.x_mean;
+  if (f.n > 2) {
+    double squares = 0.0;
+    for (std::size_t k = 0; k < f.n; ++k) {
+      const double r = y[k] - (f.intercept + f.slope * x[k]);
+      squares += r * r;
+    }
+    f.residual_sd = std::sqrt(squares / (nd - 2.0));
+  }
+  return f;
+}
+
 }  // namespace interphase::analysis

@@ -134,6 +134,37 @@ json axis_json(const an::BandAxis& a) {
   return j;
 }
 
+json cross_json(const an::CrossProfile& p) {
+  json j;
+  j["found"] = p.found;
+  if (!p.found) j["reason"] = p.reason;
+  j["width_d50"] = number_or_null(p.width_d50());
+  j["peak"] = number_or_null(p.peak);
+  j["far_field"] = number_or_null(p.background);
+  return j;
+}
+
+json widths_json(const an::MethodWidths& w) {
+  return {{"spacing_d50", w.spacing_d50}, {"nearest", cross_json(w.nearest)}, {"osullivan", cross_json(w.osullivan)}};
+}
+
+json sharpness_json(const an::BandSharpness& b) {
+  return {{"band", b.band},
+          {"line",
+           {{"centre_m", {b.line.cx, b.line.cy}},
+            {"from_plus_x_deg", b.line.from_plus_x_deg},
+            {"length_m", b.line.length}}},
+          {"study_grid", widths_json(b.study_grid)},
+          {"half_grid", widths_json(b.half_grid)}};
+}
+
+json mean_widths_json(const an::MeanWidths& m, double spacing_d50) {
+  return {{"spacing_d50", spacing_d50},
+          {"bands", m.bands},
+          {"nearest_d50", number_or_null(m.nearest_d50)},
+          {"osullivan_d50", number_or_null(m.osullivan_d50)}};
+}
+
 json bounds_json(const strain::Bounds& b) { return {{"x0_m", b.x0}, {"y0_m", b.y0}, {"x1_m", b.x1}, {"y1_m", b.y1}}; }
 
 json theory_json(const an::RegionTheory& t) {
@@ -300,7 +331,12 @@ void write_band_study(const fs::path& dir, const an::BandStudy& study, json summ
        "z "
        "+ A (1 - tanh(z / w)); knee: of a continuous two-line fit. Strain, at the last snapshot (Figure 3.10): "
        "half_maximum as strain_thickness; strips: the same rule in strips of 5 D50 along x, their max, 90th "
-       "percentile and median"}};
+       "percentile and median"},
+      {"method_sharpness",
+       "each rupture band found (nearest method, study grid) at 0.5 to 1 mm gives a line; across it, gamma_max of "
+       "each method (Green, on the study grid and on half its spacing) averaged along the band; width: the full "
+       "width at half the peak's excess over the far field (|t| >= 3 D50); means over the bands both methods gave "
+       "a width for (method_sharpness.hpp)"}};
   j["d50_m"] = frame.d50;
   j["surface_top_m"] = frame.surface_top;
   j["rough_section_m"] = {frame.rough_x0, frame.rough_x1};
@@ -331,6 +367,9 @@ void write_band_study(const fs::path& dir, const an::BandStudy& study, json summ
   } else {
     j["first_ruptures"] = {{"snapshot_mm", nullptr}, {"reason", "no snapshot at 0.5 mm"}};
   }
+  j["method_sharpness"] = {{"window_mm", {an::sharpness_from_mm, an::sharpness_to_mm}},
+                           {"study_grid", mean_widths_json(study.sharpness_study_grid, study.spacing_d50)},
+                           {"half_grid", mean_widths_json(study.sharpness_half_grid, 0.5 * study.spacing_d50)}};
   j["mound"] = mound_json(peak.mound, frame);
   j["mound"]["snapshot_mm"] = peak.u_mm;
   j["orientations"] = {{"snapshot_mm", peak.u_mm},
@@ -360,6 +399,11 @@ void write_band_study(const fs::path& dir, const an::BandStudy& study, json summ
     s["S2"] = axis_json(b.s2);
     s["rupture_right"] = axis_json(b.right.band);
     s["rupture_left"] = axis_json(b.left.band);
+    if (!b.sharpness.empty()) {
+      json each = json::array();
+      for (const auto& band : b.sharpness) each.push_back(sharpness_json(band));
+      s["sharpness"] = std::move(each);
+    }
     per.push_back(std::move(s));
   }
   j["snapshots"] = std::move(per);

@@ -19,9 +19,11 @@
 
 #include "figures.hpp"
 #include "interphase/core/analysis/ensemble_statistics.hpp"
+#include "interphase/core/analysis/method_sharpness.hpp"
 #include "interphase/core/analysis/verdict.hpp"
 #include "interphase/core/error.hpp"
 #include "interphase/core/io/atomic_file.hpp"
+#include "interphase/core/io/snapshot_reader.hpp"
 #include "json_file.hpp"
 #include "sweep_file.hpp"
 #include "sweep_tables.hpp"
@@ -130,7 +132,7 @@ json summary_json(const an::EnsembleSummary& s) {
 struct Finding {
   std::string id;      ///< short, stable: "saturation", "peak_A"
   std::string what;    ///< in words
-  std::string role;    ///< "fitted", "predicted" or "check"
+  std::string role;    ///< "fitted", "predicted", "check", "test" (the engine's own) or "map" (the calibration map)
   std::string source;  ///< where the engine's number comes from
   an::PaperValue paper;
   an::EnsembleSummary engine;
@@ -139,7 +141,8 @@ struct Finding {
 };
 
 struct Report {
-  std::deque<Finding> findings;  ///< a deque: add() hands out references that later adds must not move
+  std::deque<Finding> findings;      ///< a deque: add() hands out references that later adds must not move
+  json calibration = json::array();  ///< the calibration map's points, for findings.json
   std::ostringstream md;
 
   const Finding& add(Finding f) {
@@ -679,13 +682,217 @@ class Study {
     r.md << "\n";
   }
 
+  /// The calibration map (sweeps "calibration" and "preparation"): each setting's Simulation A
+  /// against the paper's first peak and band, so that the fitted setting and what no setting
+  /// gives are both visible.
+  void calibration(Report& r) const {
+    r.md << "### The calibration map\n\n"
+         << "Simulation A over the free parameters, each point the mean of its grain samples with its 95 % "
+            "interval, judged against the paper's first peak (0.577, read to ± "
+         << number(stress_ratio_reading, 2) << ") and band (8 to 10 D50 of column 9 at 2 mm, 10 % decay, read to ± "
+         << number(thickness_reading, 0)
+         << "). The engine's defaults, frozen for every other case, are marked **(frozen)**.\n\n";
+    const SweepData *c = sweep("calibration"), *p = sweep("preparation");
+    if (c == nullptr && p == nullptr) {
+      r.md << missing("calibration", dir_)
+           << " (3 samples a point are enough for the map: `[sweep] replicates = "
+              "3`)\n\n";
+      return;
+    }
+    const an::PaperValue peak{0.577, 0.577, stress_ratio_reading}, band{8.0, 10.0, thickness_reading};
+    const std::size_t first = metric("first_peak_stress_ratio"), decay = metric("band_column_decay_10_d50"),
+                      strips = metric("band_strain_strips_p90_d50");
+    r.md << "| setting | samples | first peak | column 9 at 2 mm, 10 % decay (D50) | strain strips p90 (D50) | peak "
+            "| band |\n|---|---|---|---|---|---|---|\n";
+    std::vector<std::string> both;
+    for (const SweepData* d : {c, p}) {
+      if (d == nullptr) continue;
+      const auto keys = ensemble_keys(d->sweep);
+      for (const auto& e : d->ensembles) {
+        if (e.finished == 0) continue;
+        std::string setting;
+        bool frozen = true;
+        for (std::size_t k = 0; k < keys.size(); ++k) {
+          const std::string name = keys[k].substr(keys[k].rfind('.') + 1);
+          setting += (setting.empty() ? "" : ", ") + name + " " + e.values[k];
+          const double v = std::stod(e.values[k]);
+          frozen = frozen && std::abs(v - frozen_value(name)) <= 1e-9;
+        }
+        const an::Verdict vp = an::judge(e.metrics[first], peak), vb = an::judge(e.metrics[decay], band);
+        if (vp.agreement == an::Agreement::agrees && vb.agreement == an::Agreement::agrees) both.push_back(setting);
+        r.md << "| " << setting << (frozen ? " **(frozen)**" : "") << " | " << e.finished << " | "
+             << with_interval(e.metrics[first], 3) << " | " << with_interval(e.metrics[decay], 1) << " | "
+             << with_interval(e.metrics[strips], 1) << " | " << an::describe(vp, 3) << " | " << an::describe(vb, 1)
+             << " |\n";
+        r.calibration.push_back({{"sweep", d->sweep.name},
+                                 {"setting", setting},
+                                 {"frozen", frozen},
+                                 {"first_peak", summary_json(e.metrics[first])},
+                                 {"band_column_decay_10_d50", summary_json(e.metrics[decay])},
+                                 {"band_strain_strips_p90_d50", summary_json(e.metrics[strips])},
+                                 {"peak_verdict", an::name_of(vp.agreement)},
+                                 {"band_verdict", an::name_of(vb.agreement)}});
+      }
+    }
+    r.md << "\n";
+    // Across the whole map, run by run: what band goes with the paper's peak, whatever the setting.
+    std::vector<double> peaks, decays, peaks_s, strip_p90;
+    for (const SweepData* d : {c, p}) {
+      if (d == nullptr) continue;
+      for (const auto& run : d->runs) {
+        if (!run.finished() || !run.metrics[first]) continue;
+        if (run.metrics[decay]) peaks.push_back(*run.metrics[first]), decays.push_back(*run.metrics[decay]);
+        if (run.metrics[strips]) peaks_s.push_back(*run.metrics[first]), strip_p90.push_back(*run.metrics[strips]);
+      }
+    }
+    if (peaks.size() >= 3 && peaks_s.size() >= 3) {
+      const an::LineFit column = an::fit_line(peaks, decays), strain = an::fit_line(peaks_s, strip_p90);
+      const Finding& fc = r.add({"map_band_at_paper_peak",
+                                 "Calibration map: column 9's band (10 % decay) at the paper's first peak",
+                                 "map",
+                                 "calibration and preparation, a line through every run's (first peak, "
+                                 "band_column_decay_10_d50)",
+                                 band,
+                                 column.at(peak.low),
+                                 {},
+                                 1});
+      const Finding& fs_ = r.add({"map_strips_at_paper_peak",
+                                  "Calibration map: the strain strips' band (p90) at the paper's first peak",
+                                  "map",
+                                  "calibration and preparation, a line through every run's (first peak, "
+                                  "band_strain_strips_p90_d50)",
+                                  band,
+                                  strain.at(peak.low),
+                                  {},
+                                  1});
+      r.md << "Through every run of the map (" << column.n
+           << " runs), a line of the band against the first peak: column 9's band changes by "
+           << with_interval(column.slope_summary(), 1)
+           << " D50 per unit of stress ratio, and at the paper's peak it is " << r.sentence(fc)
+           << "; the strain strips' band changes by " << with_interval(strain.slope_summary(), 1)
+           << " and at the paper's peak is " << r.sentence(fs_) << ".\n\n";
+    }
+    std::size_t ruled_out = 0, open = 0;
+    for (const auto& point : r.calibration)
+      (point["peak_verdict"] == "disagrees" || point["band_verdict"] == "disagrees" ? ruled_out : open) += 1;
+    if (!both.empty()) {
+      r.md << "Settings that give both the paper's first peak and its band:";
+      for (const auto& b : both) r.md << " " << b << ";";
+      r.md << " the frozen setting is fitted on the peak alone.\n\n";
+    } else {
+      r.md << "No setting of the map is shown to give both the paper's first peak and its band: " << ruled_out
+           << " are ruled out by one of them, and " << open
+           << " cannot be decided with their samples, the line above saying what band the paper's peak brings. The "
+              "frozen setting is fitted on Simulation A's first peak alone; every band is a prediction.\n\n";
+    }
+  }
+
+  /// The engine's default of a calibration parameter (the last component of its key).
+  static double frozen_value(const std::string& name) {
+    static const std::map<std::string, double> defaults{{"rolling_friction", 0.15},
+                                                        {"damping_tangential", 1.0},
+                                                        {"friction_surface", 0.05},
+                                                        {"friction_preparation", 0.05}};
+    const auto it = defaults.find(name);
+    return it == defaults.end() ? std::numeric_limits<double>::quiet_NaN() : it->second;
+  }
+
+  void strain_method(Report& r) const {
+    r.md << "## 9. The strain method's claim: nearest-d/r resolves a band more sharply than O'Sullivan's\n\n"
+         << "Paper: the nearest-d/r method captures localisation more sharply than the meshfree method of "
+            "O'Sullivan et al. (2003) (its title claim, section 3.3). Measured here as the full width at half "
+            "maximum of gamma_max across a band (core/analysis/method_sharpness.hpp), for both methods at the same "
+            "place: first on a slip line imposed on each grain sample of Simulation A at rest (the particles above "
+            "mid-height moved by D50/2, so the exact band has no width and a method's width is its own blur), then "
+            "on the rupture bands of Simulation A's runs at 0.5 to 1 mm. Each finding is the difference "
+            "O'Sullivan minus nearest-d/r, sample by sample; the claim holds where it is at least a quarter of a "
+            "D50, a difference that can be seen on figures drawn on a grid of one D50 as the paper's are.\n\n";
+    const SweepData* g1 = sweep("group-1");
+    const EnsembleResult* a = find_case(g1, {{"rt_d50", 1.0}});
+    if (a == nullptr) {
+      r.md << missing("group-1", dir_) << "\n\n";
+      return;
+    }
+    // The imposed slip line on each sample's packing at the start of shearing.
+    std::map<std::string, std::vector<double>> widths;  // "method spacing support" -> one width per sample
+    std::map<std::string, std::map<int, double>> by_sample;
+    std::vector<std::string> order;
+    for (const auto& run : g1->runs) {
+      if (run.run.ensemble != a->name || !run.finished()) continue;
+      const fs::path start = run_dir(g1->dir, run.run) / "snapshots" / "start.csv";
+      if (!fs::exists(start)) continue;
+      for (const auto& w : an::slip_line_widths(io::read_snapshot(start).snapshot)) {
+        const std::string key =
+            w.method == "nearest" ? "nearest-d/r" : "O'Sullivan, support " + number(w.support_d50, 0) + " D50";
+        const std::string row = number(w.spacing_d50, 2) + "|" + key;
+        if (!widths.count(row)) order.push_back(row);
+        if (w.profile.found)
+          widths[row].push_back(w.profile.width_d50()), by_sample[row][run.run.replicate] = w.profile.width_d50();
+      }
+    }
+    if (order.empty()) {
+      r.md << "Simulation A's runs in group-1 left no snapshots/start.csv.\n\n";
+      return;
+    }
+    r.md << "| grid spacing (D50) | method | width on the imposed slip line (D50) |\n|---|---|---|\n";
+    for (const auto& row : order) {
+      const std::size_t bar = row.find('|');
+      r.md << "| " << row.substr(0, bar) << " | " << row.substr(bar + 1) << " | "
+           << with_interval(an::summarize(widths[row]), 2) << " |\n";
+    }
+    r.md << "\n";
+    const auto paired_rows = [&](const std::string& os, const std::string& near) {
+      std::vector<double> d;
+      for (const auto& [rep, v] : by_sample[os])
+        if (const auto it = by_sample[near].find(rep); it != by_sample[near].end()) d.push_back(v - it->second);
+      return d;
+    };
+    // A difference counts when it is at least a quarter of a grain: less cannot be seen on
+    // figures drawn on a grid of one D50, as the paper's are.
+    const an::PaperValue wider{0.25, inf, 0.0};
+    for (const auto& [spacing, what] : {std::pair{"0.50", "D50/2"}, std::pair{"1.00", "1 D50 (the paper's)"}}) {
+      const Finding& f =
+          r.add({std::string("slip_line_") + (spacing[0] == '0' ? "half_grid" : "grid"),
+                 std::string("Imposed slip line, grid ") + what + ": O'Sullivan (3 D50) minus nearest-d/r width (D50)",
+                 "predicted",
+                 "Simulation A's start.csv, slip_line_widths",
+                 wider,
+                 an::summarize(paired_rows(std::string(spacing) + "|O'Sullivan, support 3 D50",
+                                           std::string(spacing) + "|nearest-d/r")),
+                 {},
+                 2});
+      r.md << "- Imposed slip line, grid " << what << ": " << r.sentence(f) << ".\n";
+    }
+    for (const auto& [grid, near, os] :
+         {std::tuple{"1 D50 (the study's)", "sharpness_nearest_d50", "sharpness_osullivan_d50"},
+          std::tuple{"D50/2", "sharpness_half_grid_nearest_d50", "sharpness_half_grid_osullivan_d50"}}) {
+      const std::size_t mn = metric(near), mo = metric(os);
+      const Finding& f =
+          r.add({std::string("rupture_") + os,
+                 std::string("Rupture bands at 0.5-1 mm, grid ") + grid + ": O'Sullivan minus nearest-d/r width (D50)",
+                 "predicted",
+                 std::string("group-1, R_t = 1 D50, ") + os + " - " + near + ", per sample",
+                 wider,
+                 an::summarize(paired(*g1, *a, mo, *a, mn)),
+                 {},
+                 2});
+      r.md << "- Rupture bands of the runs, grid " << grid << ": nearest-d/r " << with_interval(a->metrics[mn], 2)
+           << " D50, O'Sullivan " << with_interval(a->metrics[mo], 2) << " D50; the difference " << r.sentence(f)
+           << ".\n";
+    }
+    r.md << "\nOn a grid of one D50 the finite differences between grid points spread a slip over about two "
+            "spacings whatever the method, so the grid, not the method, sets the width there; the method's own "
+            "sharpness shows on finer grids.\n\n";
+  }
+
   void fitted_and_predicted(Report& r) const {
     r.md << "## What was fitted and what is predicted\n\n"
          << "The paper gives no rolling-resistance parameters, so they are free: mu_r = 0.15 was chosen so that "
             "Simulation A's first peak matches the paper's, and the asperity faces' friction 0.05 rests on surface "
             "B's peak. Those two numbers are fitted, not findings; every other number below is a prediction with "
             "those settings frozen, the S2 orientations are a consistency check (section 5), and a \"test\" is a "
-            "check of the engine's own (sections 7 and 8), judged against no effect.\n\n"
+            "check of the engine's own (sections 7 and 8), judged against no effect; a \"map\" row reads the "
+            "calibration map below, across all its settings.\n\n"
          << "| number | fitted on / predicted | paper | engine (95 %) | verdict |\n|---|---|---|---|---|\n";
     for (const auto& f : r.findings)
       r.md << "| " << f.what << " | " << f.role << " | "
@@ -738,7 +945,8 @@ json findings_json(const Report& r, const fs::path& dir) {
        "engine: the mean over the grain samples, sd (n - 1) and the 95 % half-width t(0.975, n - 1) sd / sqrt(n); "
        "verdict: agrees when the interval lies within [low - tolerance, high + tolerance], disagrees when it misses "
        "it, undecided otherwise or below two samples (core/analysis/verdict.hpp); high null: no upper bound"},
-      {"findings", std::move(list)}};
+      {"findings", std::move(list)},
+      {"calibration_map", r.calibration}};
 }
 
 }  // namespace
@@ -779,11 +987,15 @@ int write_reproduction_report(const fs::path& dir, std::ostream& out) {
   study.first_ruptures(r);
   study.geometry(r);
   study.rate(r);
+  study.strain_method(r);
   const std::string findings = r.md.str();
+  r.md.str("");
+  study.calibration(r);  // its findings belong in the table of what was fitted, its text below it
+  const std::string map = r.md.str();
   r.md.str("");
   study.header(r);
   study.fitted_and_predicted(r);
-  r.md << findings;
+  r.md << map << findings;
   study.differences(r);
   io::write_file_atomically(dir / "findings.json", findings_json(r, dir).dump(2) + "\n");
   io::write_file_atomically(dir / "REPRODUCTION.md", r.md.str());

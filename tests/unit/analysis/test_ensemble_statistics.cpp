@@ -117,3 +117,27 @@ TEST_CASE("A verdict agrees, disagrees or cannot be decided from the interval", 
   CHECK(thin.agreement == analysis::Agreement::disagrees);
   CHECK_THAT(thin.difference, within_abs(-3.0, 1e-12));
 }
+
+TEST_CASE("A least-squares line gives its slope and its mean at any x with the textbook intervals", "[analysis]") {
+  const std::vector<double> x{1, 2, 3, 4, 5}, y{2, 4, 5, 4, 5};
+  const analysis::LineFit f = analysis::fit_line(x, y);
+  CHECK_THAT(f.slope, Catch::Matchers::WithinAbs(0.6, 1e-12));
+  CHECK_THAT(f.intercept, Catch::Matchers::WithinAbs(2.2, 1e-12));
+  CHECK_THAT(f.residual_sd, Catch::Matchers::WithinAbs(std::sqrt(2.4 / 3.0), 1e-12));
+  const double t3 = 3.182446305284263;  // t(0.975, 3)
+  const analysis::EnsembleSummary slope = f.slope_summary();
+  REQUIRE(slope.ci95);
+  CHECK_THAT(*slope.ci95, Catch::Matchers::WithinRel(t3 * std::sqrt(2.4 / 3.0) / std::sqrt(10.0), 1e-9));
+  const analysis::EnsembleSummary mid = f.at(3.0), end = f.at(5.0);
+  CHECK_THAT(mid.mean, Catch::Matchers::WithinAbs(4.0, 1e-12));
+  CHECK_THAT(*mid.ci95, Catch::Matchers::WithinRel(t3 * std::sqrt(2.4 / 3.0) / std::sqrt(5.0), 1e-9));
+  CHECK_THAT(*end.ci95, Catch::Matchers::WithinRel(t3 * std::sqrt(2.4 / 3.0) * std::sqrt(0.2 + 0.4), 1e-9));
+  // On an exact line the intervals close; two points give the line without intervals.
+  const analysis::LineFit exact = analysis::fit_line(std::vector<double>{0, 1, 2}, std::vector<double>{1, 3, 5});
+  CHECK_THAT(exact.slope, Catch::Matchers::WithinAbs(2.0, 1e-12));
+  CHECK_THAT(*exact.slope_summary().ci95, Catch::Matchers::WithinAbs(0.0, 1e-12));
+  CHECK_FALSE(analysis::fit_line(std::vector<double>{0, 1}, std::vector<double>{1, 2}).at(0.5).ci95);
+  CHECK_THROWS_AS(analysis::fit_line(std::vector<double>{1, 1, 1}, std::vector<double>{1, 2, 3}),
+                  std::invalid_argument);
+  CHECK_THROWS_AS(analysis::fit_line(std::vector<double>{1}, std::vector<double>{1}), std::invalid_argument);
+}
