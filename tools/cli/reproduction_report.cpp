@@ -152,8 +152,10 @@ struct Report {
   }
   /// "0.57 ± 0.01 against the paper's 0.58: agrees" for the text.
   std::string sentence(const Finding& f) const {
-    return with_interval(f.engine, f.digits) + " against the paper's " + paper_text(f.paper, f.digits) +
-           " (read to ± " + number(f.paper.tolerance, f.digits) + "): **" + an::describe(f.verdict, f.digits) + "**";
+    const std::string reading =
+        f.paper.tolerance > 0.0 ? " (read to ± " + number(f.paper.tolerance, f.digits) + ")" : std::string();
+    return with_interval(f.engine, f.digits) + " against the paper's " + paper_text(f.paper, f.digits) + reading +
+           ": **" + an::describe(f.verdict, f.digits) + "**";
   }
 };
 
