@@ -255,6 +255,16 @@ class InterfaceShearTest {
     return cursor_.started && shear_displacement() >= spec_.shear_displacement - 1e-15;
   }
 
+  /// Scales the time step by spec.safety / safety_was and sets the neighbour skin to
+  /// spec.skin_d50: how a fork of a checkpoint changes its accuracy. The step stays the one
+  /// preparation planned, at the new fraction of it, so unchanged settings change nothing.
+  void change_accuracy(double safety_was) {
+    if (!(safety_was > 0.0)) throw std::invalid_argument("change_accuracy: the former safety must be positive");
+    world_.set_time_step(world_.time_step() * (spec_.safety / safety_was));
+    const double skin = spec_.skin_d50 * spec_.d50();
+    if (skin != world_.skin()) world_.set_skin(skin);
+  }
+
   /// The test's whole state (world, preparation, columns, shear progress) as bytes, and back
   /// into a test built from the same spec; see core/engine/state_archive.hpp.
   [[nodiscard]] std::string save_state() const { return save_state_of(*this); }

@@ -170,6 +170,60 @@ TEST_CASE("interphase run of a small interface shear test writes the contract's 
   CHECK_THAT(refused.err, Contains("has changed since the run began"));
 }
 
+TEST_CASE("A fork of a checkpoint continues it in a new directory with another time step, skin or end", "[cli][run]") {
+  TempDir dir;
+  const fs::path file = dir.write("shear.toml", tiny_shear());
+  const fs::path whole = dir.path() / "whole", split = dir.path() / "split";
+  for (const auto& [out, stop] : {std::pair{whole, ""}, std::pair{split, "0.1"}}) {
+    std::vector<std::string> args{"run",           file.string(),  "--out",     out.string(),
+                                  "--no-progress", "--no-figures", "--threads", "1"};
+    if (*stop) args.insert(args.end(), {"--stop-at", stop});
+    REQUIRE(run_main(args).status == 0);
+  }
+  const auto fork = [&](const char* name, std::vector<std::string> sets) {
+    std::vector<std::string> args{
+        "run",           "--resume",     split.string(), "--out", (dir.path() / name).string(),
+        "--no-progress", "--no-figures", "--threads",    "1"};
+    for (auto& s : sets) args.insert(args.end(), {"--set", std::move(s)});
+    return run_main(args);
+  };
+  // The settings it had: the uninterrupted run, to the byte, and the forked run untouched.
+  const auto same = fork("same", {"interface_shear.safety=0.4", "interface_shear.skin_d50=0.1"});
+  INFO(same.err);
+  REQUIRE(same.status == 0);
+  const fs::path s = dir.path() / "same";
+  CHECK(slurp(s / "series.csv") == slurp(whole / "series.csv"));
+  CHECK(slurp(s / "snapshots" / "final.csv") == slurp(whole / "snapshots" / "final.csv"));
+  CHECK(fs::exists(split / "checkpoint.bin"));
+  CHECK_FALSE(fs::exists(split / "summary.json"));
+  // Half the time step and an earlier end: the step halves, and the fork says where it began.
+  const auto half = fork("half", {"interface_shear.safety=0.2", "interface_shear.shear_displacement=0.00015"});
+  INFO(half.err);
+  REQUIRE(half.status == 0);
+  const auto h = nlohmann::json::parse(slurp(dir.path() / "half" / "summary.json"));
+  const auto w = nlohmann::json::parse(slurp(whole / "summary.json"));
+  CHECK(h.at("dt_s").get<double>() == 0.5 * w.at("dt_s").get<double>());
+  CHECK(h.at("forked_from").at("run") == split.string());
+  CHECK_THAT(h.at("forked_from").at("at_mm").get<double>(), Catch::Matchers::WithinAbs(0.1, 0.01));
+  CHECK(fs::exists(dir.path() / "half" / "snapshots" / "shear-0.10mm.csv"));
+  CHECK_FALSE(fs::exists(dir.path() / "half" / "snapshots" / "shear-0.20mm.csv"));
+  // Refused, with exit status 2 and no directory: another key, an end behind, a used directory.
+  const auto key = fork("key", {"interface_shear.normal_stress=1e5"});
+  CHECK(key.status == 2);
+  CHECK_THAT(key.err, Contains("a fork may change only interface_shear.safety"));
+  CHECK_FALSE(fs::exists(dir.path() / "key"));
+  const auto behind = fork("behind", {"interface_shear.shear_displacement=0.00005"});
+  CHECK(behind.status == 2);
+  CHECK_THAT(behind.err, Contains("is not beyond the checkpoint's 0.10 mm"));
+  CHECK_FALSE(fs::exists(dir.path() / "behind"));
+  const auto used = fork("same", {"interface_shear.safety=0.3"});
+  CHECK(used.status == 2);
+  CHECK_THAT(used.err, Contains("exists and is not empty"));
+  const auto no_out = run_main({"run", "--resume", split.string(), "--set", "interface_shear.safety=0.3"});
+  CHECK(no_out.status == 2);
+  CHECK_THAT(no_out.err, Contains("--set needs --out NEW"));
+}
+
 extern char** environ;
 
 TEST_CASE(

@@ -54,7 +54,9 @@ int interphase_main(int argc, char** argv) {
                                           "Interface shear: stop at this shear displacement (mm), writing a checkpoint")
                               ->check(CLI::PositiveNumber);
   run->add_flag("--no-figures", no_figures, "Do not draw DIR/figures/");
-  run->add_option("--out", out_dir, "Output directory")->capture_default_str();
+  CLI::Option* out_opt = run->add_option(
+      "--out", out_dir, "Output directory; with --resume, a new directory the run is forked into (see --set)");
+  out_opt->capture_default_str();
   run->add_option("--set", overrides, "Override one key of the scene file, e.g. time.safety=0.1")
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false);
@@ -109,8 +111,12 @@ int interphase_main(int argc, char** argv) {
       }
       if (stop_opt->count() > 0) options.stop_at = 1e-3 * stop_at_mm;
       if (resume_opt->count() > 0) {
+        if (out_opt->count() > 0) return fork_interface_shear(resume_dir, overrides, options);
         if (!overrides.empty())
-          throw InputError("--resume: --set is not allowed; the run keeps the overrides it began with");
+          throw InputError(
+              "--resume: --set needs --out NEW: the run keeps the overrides it began with, and a fork into NEW may "
+              "change its accuracy (interface_shear.safety, interface_shear.skin_d50) and its end "
+              "(interface_shear.shear_displacement)");
         return resume_interface_shear(resume_dir, options);
       }
       if (scene_file.empty()) throw InputError("run: a SCENE file or --resume DIR is required");

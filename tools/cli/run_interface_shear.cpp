@@ -186,6 +186,18 @@ class ShearRun {
     resumed_ = true;
   }
 
+  /// A fork (fork_interface_shear): the run continues from `from`'s checkpoint into this run's
+  /// directory with `changes`, its time step scaled from the one it had at `safety_was` and its
+  /// skin set anew; a new end must lie ahead.
+  void fork(const fs::path& from, const std::vector<std::string>& changes, double safety_was) {
+    if (!(spec_.shear_displacement > test_->shear_displacement()))
+      throw InputError("--set interface_shear.shear_displacement: " + mm_label(1e3 * spec_.shear_displacement) +
+                       " mm is not beyond the checkpoint's " + mm_label(1e3 * test_->shear_displacement()) + " mm");
+    test_->change_accuracy(safety_was);
+    forked_from_ = nlohmann::ordered_json{
+        {"run", from.string()}, {"at_mm", 1e3 * test_->shear_displacement()}, {"changes", changes}};
+  }
+
   int run() {
     fs::create_directories(out_ / "snapshots");
     auto& test = *test_;
@@ -498,6 +510,7 @@ class ShearRun {
     j["threads"] = omp_get_max_threads();
     j["kernel_isa"] = kernel_isa_name(kernel_isa());
     j["resumed"] = resumed_;
+    if (!forked_from_.is_null()) j["forked_from"] = forked_from_;
     const Peaks p = peaks();
     j["peak_stress_ratio"] = p.largest.ratio;
     j["shear_displacement_at_peak_mm"] = p.largest.u_mm;
@@ -545,6 +558,7 @@ class ShearRun {
   std::optional<InterfaceShearTest<Model, Precision>> test_;
   ShearRecord record_;
   bool resumed_ = false;
+  nlohmann::ordered_json forked_from_;  ///< null unless this run is a fork
   std::optional<scene::RunMonitor<World<Model, Precision>>> monitor_;
   std::vector<std::pair<double, io::Snapshot>> taken_;  ///< (mm, state) of this session's shear snapshots
   std::optional<io::Snapshot> final_;                   ///< the end of the shear
@@ -573,8 +587,17 @@ int run_interface_shear(const scene::SceneSpec& spec, const RunOptions& options)
   return with_shear_run(spec.source, s, o, [](auto&& run) { return run.run(); });
 }
 
-int resume_interface_shear(const fs::path& dir, RunOptions options) {
-  if (options.threads > 0) omp_set_num_threads(options.threads);
+namespace {
+
+/// The keys a fork may change: how accurately the rest of the run is computed, and where it
+/// ends. Anything else would make the fork another test than the one its checkpoint holds.
+constexpr std::array<std::string_view, 3> fork_keys{"interface_shear.safety", "interface_shear.skin_d50",
+                                                    "interface_shear.shear_displacement"};
+
+std::string key_of(const std::string& assignment) { return assignment.substr(0, assignment.find('=')); }
+
+/// The checkpoint in `dir`, read whole; InputError naming what is missing.
+std::string checkpoint_bytes(const fs::path& dir) {
   const fs::path file = dir / checkpoint_name;
   std::ifstream in(file, std::ios::binary);
   if (!in) {
@@ -585,7 +608,15 @@ int resume_interface_shear(const fs::path& dir, RunOptions options) {
   }
   std::ostringstream buffer;
   buffer << in.rdbuf();
-  const std::string bytes = buffer.str();
+  return buffer.str();
+}
+
+/// Continues the run whose checkpoint is in options.out_dir: resumed as it was when `changes`
+/// is empty, else as a fork of `from` with those overrides added to the run's own.
+int continue_interface_shear(const fs::path& from, const std::vector<std::string>& changes, RunOptions options) {
+  if (options.threads > 0) omp_set_num_threads(options.threads);
+  const fs::path file = options.out_dir / checkpoint_name;
+  const std::string bytes = checkpoint_bytes(options.out_dir);
   try {
     StateReader r(bytes);
     r.expect("interphase checkpoint", checkpoint_format);
@@ -594,12 +625,18 @@ int resume_interface_shear(const fs::path& dir, RunOptions options) {
     std::uint64_t n = 0;
     r(n);
     if (n > 10000) throw StateError("checkpoint: corrupt header");
-    options.overrides.assign(static_cast<std::size_t>(n), {});
-    for (auto& o : options.overrides) r(o);
+    std::vector<std::string> overrides(static_cast<std::size_t>(n));
+    for (auto& o : overrides) r(o);
     std::uint64_t fingerprint = 0;
     r(fingerprint);
+    const std::vector<std::string> began_with = overrides;
+    // A fork's changes replace the run's overrides of the same keys.
+    std::erase_if(overrides, [&](const std::string& o) {
+      return std::any_of(changes.begin(), changes.end(), [&](const std::string& c) { return key_of(c) == key_of(o); });
+    });
+    overrides.insert(overrides.end(), changes.begin(), changes.end());
+    options.overrides = overrides;
     options.scene_file = scene;
-    options.out_dir = dir;
     if (!fs::exists(scene)) throw InputError(file.string() + ": the run's scene file " + scene + " is gone");
     if (file_fingerprint(scene) != fingerprint)
       throw InputError(file.string() + ": the scene file " + scene +
@@ -608,12 +645,46 @@ int resume_interface_shear(const fs::path& dir, RunOptions options) {
     if (!spec.interface_shear)
       throw InputError(file.string() + ": the checkpoint's scene is not an interface shear test");
     const InterfaceShearSpec& s = *spec.interface_shear;
+    const double safety_was = changes.empty() ? s.safety : load_scene(scene, began_with).interface_shear->safety;
     return with_shear_run(spec.source, s, options, [&](auto&& run) {
       run.restore(r);
+      if (!changes.empty()) run.fork(from, changes, safety_was);
       return run.run();
     });
   } catch (const StateError& e) {
     throw InputError(file.string() + ": " + e.what());
+  }
+}
+
+}  // namespace
+
+int resume_interface_shear(const fs::path& dir, RunOptions options) {
+  options.out_dir = dir;
+  return continue_interface_shear(dir, {}, std::move(options));
+}
+
+int fork_interface_shear(const fs::path& dir, const std::vector<std::string>& changes, RunOptions options) {
+  for (const auto& c : changes)
+    if (std::find(fork_keys.begin(), fork_keys.end(), key_of(c)) == fork_keys.end()) {
+      std::string allowed;
+      for (const auto k : fork_keys) allowed += (allowed.empty() ? "" : ", ") + std::string(k);
+      throw InputError("--set " + c + ": a fork may change only " + allowed +
+                       "; the rest of the run is its checkpoint's");
+    }
+  const fs::path to = options.out_dir;
+  std::error_code ec;
+  if (fs::equivalent(dir, to, ec))
+    throw InputError("--out " + to.string() + ": is the run being forked; a fork writes a new directory");
+  if (fs::exists(to) && !fs::is_empty(to))
+    throw InputError("--out " + to.string() + ": exists and is not empty; a fork writes a new directory");
+  (void)checkpoint_bytes(dir);  // the same messages as --resume, before anything is written
+  fs::create_directories(to);
+  fs::copy(dir, to, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+  try {
+    return continue_interface_shear(dir, changes, std::move(options));
+  } catch (const InputError&) {
+    fs::remove_all(to);  // a refused fork leaves nothing behind
+    throw;
   }
 }
 

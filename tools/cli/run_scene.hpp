@@ -40,4 +40,12 @@ int run_interface_shear(const scene::SceneSpec& spec, const RunOptions& options)
 /// was and unchanged (InputError otherwise).
 int resume_interface_shear(const std::filesystem::path& dir, RunOptions options);
 
+/// `interphase run --resume DIR --out NEW --set KEY=VALUE ...`: a fork. NEW (new or empty)
+/// gets a copy of DIR, and the run continues there from DIR's checkpoint with `changes`, which
+/// may set only interface_shear.safety, interface_shear.skin_d50 and
+/// interface_shear.shear_displacement; DIR is left as it is. A convergence study forks one
+/// checkpoint several ways, so every branch starts from the same grains. InputError (and no
+/// NEW) for another key, a NEW that holds files, or an end that is not ahead.
+int fork_interface_shear(const std::filesystem::path& dir, const std::vector<std::string>& changes, RunOptions options);
+
 }  // namespace interphase::cli
