@@ -100,6 +100,7 @@ struct TimeStepPlan {
   double working_force = 0.0;  ///< N: the contact force the critical step is planned at
   ModeSteps at_working_force;  ///< the critical steps of a contact carrying it, s
   double rayleigh = 0.0;       ///< the Rayleigh step of the smallest particle, s
+  double reference = 0.0;      ///< the step `safety` multiplies: the critical step (or the fallback below), s
   bool automatic = true;       ///< false when the scene gave dt itself
 };
 
@@ -114,12 +115,9 @@ TimeStepPlan plan_time_step(World& w, double safety, double working_force, std::
   plan.at_working_force = w.mode_steps_at_force(working_force);
   plan.rayleigh = w.rayleigh_step();
   plan.automatic = !given.has_value();
-  if (given) {
-    plan.dt = *given;
-  } else {
-    const double critical = plan.at_working_force.critical();
-    plan.dt = safety * (std::isfinite(critical) ? critical : (std::isfinite(plan.rayleigh) ? plan.rayleigh : 1e-6));
-  }
+  const double critical = plan.at_working_force.critical();
+  plan.reference = std::isfinite(critical) ? critical : (std::isfinite(plan.rayleigh) ? plan.rayleigh : 1e-6);
+  plan.dt = given ? *given : safety * plan.reference;
   w.set_time_step(plan.dt);
   return plan;
 }

@@ -24,6 +24,10 @@
 
 namespace interphase::scene {
 
+/// The fraction of the critical step the top-wall servo's time constant is: the default
+/// safety, so that at the default step the servo corrects a fraction of its error per step.
+inline constexpr double servo_reference_safety = InterfaceShearSpec::default_safety;
+
 /// One row of series.csv.
 struct ShearState {
   std::int64_t step = 0;
@@ -255,6 +259,10 @@ class InterfaceShearTest {
     return cursor_.started && shear_displacement() >= spec_.shear_displacement - 1e-15;
   }
 
+  /// tau of the top-wall servo (see servo()): it corrects a fraction servo_relaxation of its
+  /// stress error in tau, servo_reference_safety of the critical step whatever the time step.
+  [[nodiscard]] double servo_time_constant() const noexcept { return servo_step_; }
+
   /// Scales the time step by spec.safety / safety_was and sets the neighbour skin to
   /// spec.skin_d50: how a fork of a checkpoint changes its accuracy. The step stays the one
   /// preparation planned, at the new fraction of it, so unchanged settings change nothing.
@@ -278,6 +286,7 @@ class InterfaceShearTest {
     if constexpr (Archive::reading) columns_.resize(static_cast<std::size_t>(n));
     for (auto& c : columns_) a(c);
     a(working_force_);
+    a(servo_step_);
     a(shear_velocity_);
     a(top_start_);
     a(cursor_);
@@ -520,7 +529,7 @@ class InterfaceShearTest {
     working_force_ = 4.0 * mean_force;
     // For the grains at full size (they start smaller and grow).
     world_.scale_radii(1.0 / spec_.initial_radius_fraction);
-    plan_time_step(world_, spec_.safety, working_force_);
+    servo_step_ = servo_reference_safety * plan_time_step(world_, spec_.safety, working_force_).reference;
     world_.scale_radii(spec_.initial_radius_fraction);
     world_.set_skin(spec_.skin_d50 * spec_.d50());
   }
@@ -543,9 +552,12 @@ class InterfaceShearTest {
                       std::sqrt(spec_.normal_stress / (spec_.density * spec_.density_scaling));
   }
 
-  /// Top-wall servo: v = alpha (sigma_e - sigma_target) A / (k dt), with sigma_e the elastic
-  /// (Hertz) part of the stress the grains exert on the wall and k the summed normal stiffness
-  /// of its contacts, so that one step corrects a fraction alpha of the error. The dashpot part
+  /// Top-wall servo: v = alpha (sigma_e - sigma_target) A / (k tau), with sigma_e the elastic
+  /// (Hertz) part of the stress the grains exert on the wall, k the summed normal stiffness of
+  /// its contacts and tau = servo_step_, so that a fraction alpha of the error is corrected in
+  /// tau whatever the time step: the boundary's relaxation time tau / alpha belongs to the test,
+  /// not to the step, and the time step's error converges as the step shrinks (with tau the
+  /// step itself, it did not). At the default safety tau is the step, to the bit. The dashpot part
   /// is left out of the error: it follows the wall's own speed and would make the servo chatter.
   /// The speed is capped at `speed_factor` times the quasi-static speed (and a tenth of the
   /// skin per step). It reads only the walls (their sums over the last step's contacts), so
@@ -560,7 +572,7 @@ class InterfaceShearTest {
       top.vy = -v_cap;  // nothing touches the wall: approach
       return;
     }
-    const double v = spec_.servo_relaxation * (f_elastic / area - spec_.normal_stress) * area / (k_sum * dt);
+    const double v = spec_.servo_relaxation * (f_elastic / area - spec_.normal_stress) * area / (k_sum * servo_step_);
     top.vy = std::clamp(v, -v_cap, v_cap);
   }
 
@@ -593,6 +605,7 @@ class InterfaceShearTest {
     double next_row = 0.0;
   };
   double working_force_ = 0.0;
+  double servo_step_ = 0.0;  ///< tau of the servo: servo_reference_safety of the critical step
   double shear_velocity_ = 0.0;
   double top_start_ = 0.0;
   ShearCursor cursor_;

@@ -33,6 +33,8 @@ struct SurfaceSpec {
 
 /// [interface_shear]: everything the test needs. Lengths in m, stresses in Pa.
 struct InterfaceShearSpec {
+  static constexpr double default_safety = 0.4;  ///< the default time step, as a fraction of the critical step
+
   // Box (Figure 3.2a).
   double length = 0.128;
   double height = 0.028;
@@ -80,10 +82,10 @@ struct InterfaceShearSpec {
   int columns = 16;
   double column_width_d50 = 2.0;
   // Numerics.
-  double safety = 0.4;               ///< time step as a fraction of the damped critical step at the working load
+  double safety = default_safety;    ///< time step as a fraction of the damped critical step at the working load
   double output_interval = 0.01e-3;  ///< shear displacement between rows of series.csv, m
   double checkpoint_minutes = 10.0;  ///< wall time between checkpoints while shearing; 0 = none
-  double servo_relaxation = 0.5;     ///< alpha of the servo: fraction of the stress error corrected per step
+  double servo_relaxation = 0.5;  ///< alpha of the servo: fraction of the stress error corrected in its time constant
   // Preparation.
   double expected_porosity = 0.13;              ///< what preparation reaches when target_porosity cannot be
   double growth_porosity = 0.32;                ///< the grains grow to full size in a box this loose

@@ -53,7 +53,7 @@ constexpr const char* columns_header = "snapshot_mm,column,id,x0_mm,y0_mm,x_mm,y
 constexpr const char* checkpoint_name = "checkpoint.bin";
 /// Raise whenever what a checkpoint holds changes: an older checkpoint is then refused by name
 /// instead of being misread.
-constexpr const char* checkpoint_format = "interface shear checkpoint, layout 10";
+constexpr const char* checkpoint_format = "interface shear checkpoint, layout 11";
 constexpr int exit_interrupted = 130;
 
 void append_row(std::string& out, const ShearState& s) {
@@ -194,8 +194,10 @@ class ShearRun {
       throw InputError("--set interface_shear.shear_displacement: " + mm_label(1e3 * spec_.shear_displacement) +
                        " mm is not beyond the checkpoint's " + mm_label(1e3 * test_->shear_displacement()) + " mm");
     test_->change_accuracy(safety_was);
-    forked_from_ = nlohmann::ordered_json{
-        {"run", from.string()}, {"at_mm", 1e3 * test_->shear_displacement()}, {"changes", changes}};
+    forked_from_ = nlohmann::ordered_json{{"run", from.string()},
+                                          {"at_mm", 1e3 * test_->shear_displacement()},
+                                          {"shear_wall_seconds_before", record_.shear_seconds},
+                                          {"changes", changes}};
   }
 
   int run() {

@@ -72,6 +72,28 @@ TEST_CASE("After preparation the servo holds the normal stress within 2 %", "[sc
              [](double) {}, [&] { return test.shear_displacement() > 2.0e-5; });
 }
 
+TEST_CASE("The servo's time constant is the default step's, whatever the time step, and a fork keeps it", "[scene]") {
+  InterfaceShearSpec s;
+  s.length = 0.016;
+  s.height = 0.008;
+  s.dead_zone = 0.003;
+  s.max_preparation_steps = 300;  // tau is planned before the first step
+  InterfaceShearTest<FullModel> coarse(s);
+  coarse.prepare([](const char*, double) {});
+  s.safety = 0.1;
+  InterfaceShearTest<FullModel> fine(s);
+  fine.prepare([](const char*, double) {});
+  CHECK(coarse.servo_time_constant() == coarse.world().time_step());  // at the default safety, the step itself
+  CHECK(fine.servo_time_constant() == coarse.servo_time_constant());
+  CHECK_THAT(fine.world().time_step(), within_rel(0.25 * coarse.world().time_step(), 1e-12));
+  // A fork of the coarse run at safety 0.1: a quarter of its step, the same servo.
+  InterfaceShearTest<FullModel> fork(s);
+  fork.restore_state(coarse.save_state());
+  fork.change_accuracy(InterfaceShearSpec::default_safety);
+  CHECK(fork.world().time_step() == coarse.world().time_step() * (0.1 / 0.4));
+  CHECK(fork.servo_time_constant() == coarse.servo_time_constant());
+}
+
 TEST_CASE("Preparation reports every step it took, its expansion stages cut short by the wall stress", "[scene]") {
   InterfaceShearSpec s;
   s.length = 0.016;
