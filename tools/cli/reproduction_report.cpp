@@ -747,6 +747,8 @@ class Study {
         if (run.metrics[strips]) peaks_s.push_back(*run.metrics[first]), strip_p90.push_back(*run.metrics[strips]);
       }
     }
+    if (fs::exists(dir_ / "figures" / "calibration_map.png"))
+      r.md << "![calibration_map.png](figures/calibration_map.png)\n\n";
     if (peaks.size() >= 3 && peaks_s.size() >= 3) {
       const an::LineFit column = an::fit_line(peaks, decays), strain = an::fit_line(peaks_s, strip_p90);
       const Finding& fc = r.add({"map_band_at_paper_peak",
