@@ -10,6 +10,7 @@ add_executable(
   test_strain.cpp
   test_bands.cpp
   test_sweep.cpp
+  test_report.cpp
   test_grains.cpp
   test_reference.cpp)
 if(NOT DEFINED CMAKE_UNITY_BUILD)
