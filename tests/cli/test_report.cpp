@@ -30,16 +30,16 @@ void synthetic_sweep(const fs::path& dir, const std::string& name, const std::st
   report_json cases = report_json::array();
   for (const auto& v : values)
     cases.push_back({{"name", leaf + "=" + v}, {"overrides", {key + "=" + v}}, {"sample_seed", 1}, {"values", {v}}});
-  const report_json sweep = {{"base", "scene.toml"},
-                             {"cases", cases},
-                             {"name", name},
-                             {"replicates", replicates},
-                             {"slurm", {{"account", ""}, {"directives", report_json::array()}, {"partition", ""},
-                                        {"time", ""}}},
-                             {"sweep_file", name + ".toml"},
-                             {"threads", 1},
-                             {"title", "synthetic " + name},
-                             {"varied", {key}}};
+  const report_json sweep = {
+      {"base", "scene.toml"},
+      {"cases", cases},
+      {"name", name},
+      {"replicates", replicates},
+      {"slurm", {{"account", ""}, {"directives", report_json::array()}, {"partition", ""}, {"time", ""}}},
+      {"sweep_file", name + ".toml"},
+      {"threads", 1},
+      {"title", "synthetic " + name},
+      {"varied", {key}}};
   fs::create_directories(dir);
   std::ofstream(dir / "sweep.json") << sweep.dump(2);
   for (std::size_t c = 0; c < values.size(); ++c)
@@ -94,13 +94,14 @@ TEST_CASE("The report's calibration map and strain-method section follow their f
                   });
   // Simulation A (group-1, R_t = 1 D50) on three samples: a packing at rest each, and rupture
   // band widths of 2.0 (nearest) and 2.0 + 0.3 seed (O'Sullivan) on the half grid.
-  synthetic_sweep(dir.path() / "group-1", "group-1", "interface_shear.surface.rt_d50", {"1.0"}, 3,
-                  [&](std::size_t, int seed, report_json& summary, report_json& bands, const fs::path& run) {
-                    summary["first_peak_stress_ratio"] = 0.57;
-                    bands["method_sharpness"]["half_grid"] = {{"nearest_d50", 2.0}, {"osullivan_d50", 2.0 + 0.3 * seed}};
-                    bands["method_sharpness"]["study_grid"] = {{"nearest_d50", 2.0}, {"osullivan_d50", 2.1}};
-                    write_start(run / "snapshots" / "start.csv", static_cast<unsigned>(seed));
-                  });
+  synthetic_sweep(
+      dir.path() / "group-1", "group-1", "interface_shear.surface.rt_d50", {"1.0"}, 3,
+      [&](std::size_t, int seed, report_json& summary, report_json& bands, const fs::path& run) {
+        summary["first_peak_stress_ratio"] = 0.57;
+        bands["method_sharpness"]["half_grid"] = {{"nearest_d50", 2.0}, {"osullivan_d50", 2.0 + 0.3 * seed}};
+        bands["method_sharpness"]["study_grid"] = {{"nearest_d50", 2.0}, {"osullivan_d50", 2.1}};
+        write_start(run / "snapshots" / "start.csv", static_cast<unsigned>(seed));
+      });
 
   const auto report = run_main({"sweep", "--report", dir.path().string()});
   INFO(report.out << report.err);
@@ -131,7 +132,8 @@ TEST_CASE("The report's calibration map and strain-method section follow their f
   const auto& rupture = finding(findings, "rupture_sharpness_half_grid_osullivan_d50");
   const double t2 = interphase::analysis::student_t_quantile(0.975, 2.0);
   CHECK_THAT(rupture.at("engine").at("mean").get<double>(), Catch::Matchers::WithinAbs(0.6, 1e-12));
-  CHECK_THAT(rupture.at("engine").at("ci95").get<double>(), Catch::Matchers::WithinRel(t2 * 0.3 / std::sqrt(3.0), 1e-9));
+  CHECK_THAT(rupture.at("engine").at("ci95").get<double>(),
+             Catch::Matchers::WithinRel(t2 * 0.3 / std::sqrt(3.0), 1e-9));
   CHECK(rupture.at("verdict").at("agreement") == "undecided");  // 0.6 +- 0.75 straddles 0.25
   const auto& grid = finding(findings, "rupture_sharpness_osullivan_d50");
   CHECK_THAT(grid.at("engine").at("mean").get<double>(), Catch::Matchers::WithinAbs(0.1, 1e-12));

@@ -92,12 +92,21 @@ std::map<int, double> by_replicate(const SweepData& d, const EnsembleResult& e, 
 
 /// a's metric ma minus b's metric mb, sample by sample (the replicates of one number share
 /// their grain seed, so the difference is paired), over the samples both gave.
-std::vector<double> paired(const SweepData& d, const EnsembleResult& a, std::size_t ma, const EnsembleResult& b,
-                           std::size_t mb) {
-  const auto x = by_replicate(d, a, ma), y = by_replicate(d, b, mb);
+std::vector<double> sample_differences(const std::map<int, double>& x, const std::map<int, double>& y) {
   std::vector<double> out;
   for (const auto& [rep, v] : x)
     if (const auto it = y.find(rep); it != y.end()) out.push_back(v - it->second);
+  return out;
+}
+std::vector<double> paired(const SweepData& d, const EnsembleResult& a, std::size_t ma, const EnsembleResult& b,
+                           std::size_t mb) {
+  return sample_differences(by_replicate(d, a, ma), by_replicate(d, b, mb));
+}
+
+/// The values of a map, in its order.
+std::vector<double> values_of(const std::map<int, double>& m) {
+  std::vector<double> out;
+  for (const auto& [key, v] : m) out.push_back(v);
   return out;
 }
 
@@ -818,8 +827,7 @@ class Study {
       return;
     }
     // The imposed slip line on each sample's packing at the start of shearing.
-    std::map<std::string, std::vector<double>> widths;  // "method spacing support" -> one width per sample
-    std::map<std::string, std::map<int, double>> by_sample;
+    std::map<std::string, std::map<int, double>> by_sample;  // "spacing|method" -> width by replicate
     std::vector<std::string> order;
     for (const auto& run : g1->runs) {
       if (run.run.ensemble != a->name || !run.finished()) continue;
@@ -829,9 +837,9 @@ class Study {
         const std::string key =
             w.method == "nearest" ? "nearest-d/r" : "O'Sullivan, support " + number(w.support_d50, 0) + " D50";
         const std::string row = number(w.spacing_d50, 2) + "|" + key;
-        if (!widths.count(row)) order.push_back(row);
-        if (w.profile.found)
-          widths[row].push_back(w.profile.width_d50()), by_sample[row][run.run.replicate] = w.profile.width_d50();
+        const auto [it, first] = by_sample.try_emplace(row);
+        if (first) order.push_back(row);
+        if (w.profile.found) it->second[run.run.replicate] = w.profile.width_d50();
       }
     }
     if (order.empty()) {
@@ -842,15 +850,9 @@ class Study {
     for (const auto& row : order) {
       const std::size_t bar = row.find('|');
       r.md << "| " << row.substr(0, bar) << " | " << row.substr(bar + 1) << " | "
-           << with_interval(an::summarize(widths[row]), 2) << " |\n";
+           << with_interval(an::summarize(values_of(by_sample[row])), 2) << " |\n";
     }
     r.md << "\n";
-    const auto paired_rows = [&](const std::string& os, const std::string& near) {
-      std::vector<double> d;
-      for (const auto& [rep, v] : by_sample[os])
-        if (const auto it = by_sample[near].find(rep); it != by_sample[near].end()) d.push_back(v - it->second);
-      return d;
-    };
     // A difference counts when it is at least a quarter of a grain: less cannot be seen on
     // figures drawn on a grid of one D50, as the paper's are.
     const an::PaperValue wider{0.25, inf, 0.0};
@@ -861,8 +863,8 @@ class Study {
                  "predicted",
                  "Simulation A's start.csv, slip_line_widths",
                  wider,
-                 an::summarize(paired_rows(std::string(spacing) + "|O'Sullivan, support 3 D50",
-                                           std::string(spacing) + "|nearest-d/r")),
+                 an::summarize(sample_differences(by_sample[std::string(spacing) + "|O'Sullivan, support 3 D50"],
+                                                  by_sample[std::string(spacing) + "|nearest-d/r"])),
                  {},
                  2});
       r.md << "- Imposed slip line, grid " << what << ": " << r.sentence(f) << ".\n";
