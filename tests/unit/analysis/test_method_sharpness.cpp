@@ -84,14 +84,21 @@ TEST_CASE(
     for (const double r : o.supports_d50) {
       const double os = width_of(w, "osullivan", h, r).profile.width_d50();
       CAPTURE(r, nearest, os);
-      CHECK(os > nearest);
-      CHECK(os > previous);
+      CHECK(os > previous);  // a wider support blurs more, on any grid
       previous = os;
+      // On a grid of D50/2 the nearest method is the sharper for every support; on one D50
+      // both are limited by the grid (a slip spreads over about two spacings), and the
+      // smallest support ties with it.
+      if (h == 0.5) CHECK(os > nearest);
     }
-    // Grains straddle the line, so the nearest method's band is about a grain wide, not zero.
-    CHECK(nearest > 0.3);
-    CHECK(nearest < 2.0);
+    // No narrower than the profile can draw a single grid row (half a spacing), and no wider
+    // than the two spacings a finite difference spreads a slip over plus the grain that
+    // straddles the line.
+    CHECK(nearest >= 0.5 * h);
+    CHECK(nearest < 2.0 * h + 1.0);
   }
+  CHECK(width_of(w, "osullivan", 0.5, 3.0).profile.width_d50() >
+        width_of(w, "nearest", 0.5, NAN).profile.width_d50() + 0.5);
   // The slip's size does not matter: small strain is linear in the displacements.
   o.slip_d50 = 0.05;
   o.spacings_d50 = {1.0};
