@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <deque>
 #include <limits>
 #include <map>
@@ -24,6 +25,7 @@
 #include "interphase/core/error.hpp"
 #include "interphase/core/io/atomic_file.hpp"
 #include "interphase/core/io/snapshot_reader.hpp"
+#include "interphase/core/scene/interface_shear_spec.hpp"
 #include "json_file.hpp"
 #include "sweep_file.hpp"
 #include "sweep_tables.hpp"
@@ -716,6 +718,7 @@ class Study {
     r.md << "| setting | samples | first peak | column 9 at 2 mm, 10 % decay (D50) | strain strips p90 (D50) | peak "
             "| band |\n|---|---|---|---|---|---|---|\n";
     std::vector<std::string> both;
+    std::size_t ruled_out = 0, open = 0;
     for (const SweepData* d : {c, p}) {
       if (d == nullptr) continue;
       const auto keys = ensemble_keys(d->sweep);
@@ -726,11 +729,13 @@ class Study {
         for (std::size_t k = 0; k < keys.size(); ++k) {
           const std::string name = keys[k].substr(keys[k].rfind('.') + 1);
           setting += (setting.empty() ? "" : ", ") + name + " " + e.values[k];
-          const double v = std::stod(e.values[k]);
-          frozen = frozen && std::abs(v - frozen_value(name)) <= 1e-9;
+          char* end = nullptr;
+          const double v = std::strtod(e.values[k].c_str(), &end);  // a string value is never a default here
+          frozen = frozen && *end == '\0' && std::abs(v - frozen_value(name)) <= 1e-9;
         }
         const an::Verdict vp = an::judge(e.metrics[first], peak), vb = an::judge(e.metrics[decay], band);
         if (vp.agreement == an::Agreement::agrees && vb.agreement == an::Agreement::agrees) both.push_back(setting);
+        (vp.agreement == an::Agreement::disagrees || vb.agreement == an::Agreement::disagrees ? ruled_out : open) += 1;
         r.md << "| " << setting << (frozen ? " **(frozen)**" : "") << " | " << e.finished << " | "
              << with_interval(e.metrics[first], 3) << " | " << with_interval(e.metrics[decay], 1) << " | "
              << with_interval(e.metrics[strips], 1) << " | " << an::describe(vp, 3) << " | " << an::describe(vb, 1)
@@ -785,9 +790,6 @@ class Study {
            << "; the strain strips' band changes by " << with_interval(strain.slope_summary(), 1)
            << " and at the paper's peak is " << r.sentence(fs_) << ".\n\n";
     }
-    std::size_t ruled_out = 0, open = 0;
-    for (const auto& point : r.calibration)
-      (point["peak_verdict"] == "disagrees" || point["band_verdict"] == "disagrees" ? ruled_out : open) += 1;
     if (!both.empty()) {
       r.md << "Settings that give both the paper's first peak and its band:";
       for (const auto& b : both) r.md << " " << b << ";";
@@ -800,14 +802,15 @@ class Study {
     }
   }
 
-  /// The engine's default of a calibration parameter (the last component of its key).
+  /// The engine's default of a calibration parameter (the last component of its key), from
+  /// the spec itself; NaN for another key.
   static double frozen_value(const std::string& name) {
-    static const std::map<std::string, double> defaults{{"rolling_friction", 0.15},
-                                                        {"damping_tangential", 1.0},
-                                                        {"friction_surface", 0.05},
-                                                        {"friction_preparation", 0.05}};
-    const auto it = defaults.find(name);
-    return it == defaults.end() ? std::numeric_limits<double>::quiet_NaN() : it->second;
+    const scene::InterfaceShearSpec defaults;
+    if (name == "rolling_friction") return defaults.rolling_friction;
+    if (name == "damping_tangential") return defaults.damping_tangential;
+    if (name == "friction_surface") return defaults.friction_surface;
+    if (name == "friction_preparation") return defaults.friction_preparation;
+    return std::numeric_limits<double>::quiet_NaN();
   }
 
   void strain_method(Report& r) const {
