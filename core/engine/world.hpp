@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <tuple>
 #include <vector>
 
 #include "../../kernels/contact_model.hpp"
@@ -142,6 +143,7 @@ class World {
     begin_wall_contacts();
     compute_forces();
     initialised_ = true;
+    pair_results_current_ = true;
   }
 
   // ---- the time loop -----------------------------------------------------------------------
@@ -332,6 +334,12 @@ class World {
   /// Calls f(TouchingContact) for every touching pair and wall contact of the current state.
   template <class F>
   void for_each_contact(F&& f) const;
+
+  /// Every touching contact with the forces of the last force pass, ordered by (i, j, x, y)
+  /// whatever the particles' order and the thread count (ContactRecord). Throws
+  /// std::logic_error before the first force pass and after refresh_neighbours(), whose
+  /// list the forces do not belong to until the next step.
+  [[nodiscard]] std::vector<ContactRecord> contacts() const;
 
   // Accumulation in kernels of tests and benchmarks.
   [[nodiscard]] PairKernelParticles kernel_particles() const noexcept {
@@ -542,6 +550,7 @@ class World {
   double wall_work_ = 0.0;
   std::int64_t steps_ = 0;
   bool initialised_ = false;
+  bool pair_results_current_ = false;  ///< pair_fx_ ... belong to the current list (contacts())
   WorldStatistics stats_;
   /// Where the threads' shares are cut: in step(), for the pairs and walls, and for the
   /// particles' sums, kicks and drift (pair_phase, sum_phase); in run(), the first for all of a

@@ -1,5 +1,5 @@
 // The value types World hands out: which particle fields a model stores, the energies of a
-// state, a wall contact with its springs, and the world's counters.
+// state, a wall contact with its springs, a contact as reported, and the world's counters.
 #pragma once
 
 #include <cstdint>
@@ -45,6 +45,26 @@ struct WallContact {
   std::int32_t feature = 0;  ///< see segment_contact.hpp
   double spring_t = 0.0;
   double spring_r = 0.0;
+  /// Its force on the wall at the last force pass, N: reported (World::contacts), never read
+  /// by a step.
+  double fx = 0.0, fy = 0.0;
+};
+
+/// A touching contact of the current state as World::contacts reports it (the contacts CSV,
+/// the coarse-grained fields, ParaView). Body i is a particle, body j another particle
+/// (j > i) or wall w (j = -1 - w); both are ids, not indices. n is the unit normal from i
+/// towards j (towards the contact point for a wall), t = (-n_y, n_x). j receives the force
+/// fn n + ft t and i its opposite, as at the last force pass; fn >= 0 pushes them apart.
+struct ContactRecord {
+  std::int64_t i = 0, j = 0;
+  double x = 0.0, y = 0.0;    ///< the contact point: mid-overlap on the line of centres, or on the wall, m
+  double nx = 0.0, ny = 0.0;  ///< unit normal from i towards j
+  double fn = 0.0, ft = 0.0;  ///< normal and tangential force on j, N
+  double overlap = 0.0;       ///< m
+  /// The tangential force is at its Coulomb limit mu fn (always, for a frictionless contact).
+  bool sliding = false;
+  [[nodiscard]] bool with_wall() const noexcept { return j < 0; }
+  [[nodiscard]] std::int64_t wall() const noexcept { return -1 - j; }
 };
 
 struct WorldStatistics {

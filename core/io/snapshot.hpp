@@ -15,8 +15,9 @@
 
 namespace interphase::io {
 
-/// Overwrites `s` with the snapshot of a world's current state (rotation and spin are zero
-/// for a model without them), in the memory it holds already: a run that keeps its last good
+/// Overwrites `s` with the snapshot of a world's current state (rotation, spin and torque are
+/// zero for a model without them; forces are those of the last force pass), in the memory it
+/// holds already: a run that keeps its last good
 /// state every hundred steps (the command line's health check) allocates it once.
 template <class World>
 void snapshot_into(const World& w, Snapshot& s) {
@@ -31,7 +32,12 @@ void snapshot_into(const World& w, Snapshot& s) {
   s.vx.resize(n);
   s.vy.resize(n);
   s.omega.assign(n, 0.0);
+  s.fx.resize(n);
+  s.fy.resize(n);
+  s.torque.assign(n, 0.0);
+  s.mass.resize(n);
   const auto& p = w.particles();
+  const auto masses = w.particle_masses();
   using Store = std::decay_t<decltype(p)>;
   for (std::size_t t = 0; t < n; ++t) {
     const auto k = static_cast<std::size_t>(w.index_of_tag(static_cast<std::int32_t>(t)));
@@ -41,9 +47,13 @@ void snapshot_into(const World& w, Snapshot& s) {
     s.radius[t] = p.template get<field::Radius>()[k];
     s.vx[t] = p.template get<field::VX>()[k];
     s.vy[t] = p.template get<field::VY>()[k];
+    s.fx[t] = p.template get<field::FX>()[k];
+    s.fy[t] = p.template get<field::FY>()[k];
+    s.mass[t] = masses.mass(k);
     if constexpr (Store::template has<field::Rotation>) {
       s.rotation[t] = p.template get<field::Rotation>()[k];
       s.omega[t] = p.template get<field::Omega>()[k];
+      s.torque[t] = p.template get<field::Torque>()[k];
     }
   }
 }
@@ -68,16 +78,23 @@ inline void append_number(std::string& out, std::int64_t v) {
   out.append(buf, r.ptr);
 }
 
-/// The snapshot CSV (docs/reference/outputs.md): `id,x,y,radius,rotation` then `vx,vy,omega`,
-/// SI units.
+/// The snapshot CSV (docs/reference/outputs.md): `id,x,y,radius,rotation` then
+/// `vx,vy,omega,fx,fy,torque` and `mass` when the snapshot has masses, SI units.
 inline void write_snapshot_csv(const std::filesystem::path& path, const Snapshot& s) {
-  std::string text = "id,x,y,radius,rotation,vx,vy,omega\n";
-  text.reserve(text.size() + s.size() * 120);
+  const bool masses = s.has_mass();
+  std::string text = masses ? "id,x,y,radius,rotation,vx,vy,omega,fx,fy,torque,mass\n"
+                            : "id,x,y,radius,rotation,vx,vy,omega,fx,fy,torque\n";
+  text.reserve(text.size() + s.size() * 200);
   for (std::size_t k = 0; k < s.size(); ++k) {
     append_number(text, s.id[k]);
-    for (const double v : {s.x[k], s.y[k], s.radius[k], s.rotation[k], s.vx[k], s.vy[k], s.omega[k]}) {
+    for (const double v :
+         {s.x[k], s.y[k], s.radius[k], s.rotation[k], s.vx[k], s.vy[k], s.omega[k], s.fx[k], s.fy[k], s.torque[k]}) {
       text += ',';
       append_number(text, v);
+    }
+    if (masses) {
+      text += ',';
+      append_number(text, s.mass[k]);
     }
     text += '\n';
   }

@@ -42,10 +42,12 @@ struct LammpsOptions {
 
 namespace detail {
 
-/// Appends one particle; `rotation` absent means zero, absent velocities are zero.
+/// Appends one particle; `rotation` absent means zero, absent velocities, forces and torques
+/// are zero, an absent mass is not stored (Snapshot::has_mass).
 struct ParticleFields {
   std::size_t id, x, y, radius;
-  std::optional<std::size_t> rotation, vx, vy, omega;
+  std::optional<std::size_t> rotation, vx, vy, omega, fx, fy, torque, mass;
+  std::string_view omega_name = "omega", torque_name = "torque";
   std::string_view x_name = "x", y_name = "y", radius_name = "radius", rotation_name = "rotation";
   double radius_scale = 1.0;  ///< 0.5 for a diameter column
 };
@@ -59,7 +61,11 @@ inline void append_particle(SnapshotFile& out, const FieldRow& row, const Partic
   s.rotation.push_back(c.rotation ? row.number(*c.rotation, c.rotation_name) : 0.0);
   s.vx.push_back(c.vx ? row.number(*c.vx, "vx") : 0.0);
   s.vy.push_back(c.vy ? row.number(*c.vy, "vy") : 0.0);
-  s.omega.push_back(c.omega ? row.number(*c.omega, "omega") : 0.0);
+  s.omega.push_back(c.omega ? row.number(*c.omega, c.omega_name) : 0.0);
+  s.fx.push_back(c.fx ? row.number(*c.fx, "fx") : 0.0);
+  s.fy.push_back(c.fy ? row.number(*c.fy, "fy") : 0.0);
+  s.torque.push_back(c.torque ? row.number(*c.torque, c.torque_name) : 0.0);
+  if (c.mass) s.mass.push_back(row.positive(*c.mass, "mass"));
   out.line.push_back(row.line);
 }
 
@@ -79,7 +85,8 @@ inline void check_unique_ids(const SnapshotFile& s) {
 }  // namespace detail
 
 /// The snapshot CSV: a header row naming the columns (any order; id, x, y, radius and
-/// rotation required; vx, vy, omega read when present; any other column ignored), one
+/// rotation required; vx, vy, omega, fx, fy, torque and mass read when present; any other
+/// column ignored), one
 /// particle per row. Blank lines are skipped.
 [[nodiscard]] inline SnapshotFile parse_snapshot_csv(std::string_view text, std::string file) {
   SnapshotFile out;
@@ -102,6 +109,8 @@ inline void check_unique_ids(const SnapshotFile& s) {
       c.rotation = f;
   }
   c.vx = columns.find("vx"), c.vy = columns.find("vy"), c.omega = columns.find("omega");
+  c.fx = columns.find("fx"), c.fy = columns.find("fy"), c.torque = columns.find("torque"),
+  c.mass = columns.find("mass");
   while (csv.next_row()) detail::append_particle(out, csv.row(), c);
   detail::check_unique_ids(out);
   return out;
@@ -112,7 +121,8 @@ inline void check_unique_ids(const SnapshotFile& s) {
 /// ITEM: TIME sections are accepted (TIME sets the snapshot's time). Positions come from the
 /// first of xu/yu (unwrapped, so periodic crossings do not look like displacements), x/y,
 /// xsu/ysu or xs/ys (scaled by the orthogonal box); the radius from `radius` or half of
-/// `diameter`; the rotation from options.rotation_column; vx, vy, omegaz when present.
+/// `diameter`; the rotation from options.rotation_column; vx, vy, omegaz, fx, fy, tqz and mass
+/// when present.
 /// Lengths are taken in the dump's own units.
 [[nodiscard]] inline SnapshotFile parse_lammps_dump(std::string_view text, std::string file,
                                                     const LammpsOptions& options = {}) {
@@ -237,7 +247,9 @@ inline void check_unique_ids(const SnapshotFile& s) {
             options.rotation_column,
             "; name the accumulated-rotation column (--rotation-column NAME), or take rotations as zero with \"none\"");
     }
-    c.vx = columns.find("vx"), c.vy = columns.find("vy"), c.omega = columns.find("omegaz");
+    c.vx = columns.find("vx"), c.vy = columns.find("vy"), c.omega = columns.find("omegaz"), c.omega_name = "omegaz";
+    c.fx = columns.find("fx"), c.fy = columns.find("fy"), c.torque = columns.find("tqz"), c.torque_name = "tqz";
+    c.mass = columns.find("mass");
     for (std::int64_t a = 0; a < atoms; ++a) {
       if (!lines.next_nonblank(line))
         throw input_error(out.file, lines.number(), "",
@@ -306,6 +318,10 @@ inline void check_unique_ids(const SnapshotFile& s) {
     out.vx.push_back(c.vx[j]);
     out.vy.push_back(c.vy[j]);
     out.omega.push_back(c.omega[j]);
+    out.fx.push_back(c.fx[j]);
+    out.fy.push_back(c.fy[j]);
+    out.torque.push_back(c.torque[j]);
+    if (c.has_mass()) out.mass.push_back(c.mass[j]);
   }
   return out;
 }

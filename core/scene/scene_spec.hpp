@@ -83,6 +83,7 @@ struct OutputSpec {
   std::int64_t every = 10;  ///< steps between rows of trajectory.csv
   bool trajectory = true;
   std::int64_t snapshot_every = 0;  ///< steps between snapshots; 0 = initial and final only
+  bool contacts = false;            ///< NAME-contacts.csv beside each snapshot
 };
 
 /// What to do with a listed packing whose grains overlap deeper than allowed at the start.

@@ -20,7 +20,8 @@ using namespace interphase::cli_testing;
 TEST_CASE("interphase run writes the summary, series, trajectory and snapshots of the contract", "[cli][run]") {
   const TempDir dir;
   const fs::path file =
-      dir.write("scene.toml", edit(base, "steps = 100", "steps = 100\n\n[output]\nevery = 25\nsnapshot_every = 50"));
+      dir.write("scene.toml",
+                edit(base, "steps = 100", "steps = 100\n\n[output]\nevery = 25\nsnapshot_every = 50\ncontacts = true"));
   const fs::path out = dir.path() / "out";
   const auto r = run_main({"run", file.string(), "--out", out.string(), "--threads", "1"});
   INFO(r.err);
@@ -40,8 +41,10 @@ TEST_CASE("interphase run writes the summary, series, trajectory and snapshots o
   for (const char* snap : {"initial.csv", "step-50.csv", "step-100.csv", "final.csv"}) {
     INFO(snap);
     const std::string s = slurp(out / "snapshots" / snap);
-    CHECK(s.rfind("id,x,y,radius,rotation", 0) == 0);
+    CHECK(s.rfind("id,x,y,radius,rotation,vx,vy,omega,fx,fy,torque,mass\n", 0) == 0);
     CHECK(std::count(s.begin(), s.end(), '\n') == 3);
+    const std::string contacts = slurp(out / "snapshots" / fs::path(snap).replace_extension().concat("-contacts.csv"));
+    CHECK(contacts.rfind("i,j,x,y,nx,ny,fn,ft,overlap,sliding\n", 0) == 0);
   }
   for (const auto& entry : fs::recursive_directory_iterator(out))
     CHECK_THAT(entry.path().string(), !Contains(".tmp-"));  // no temporary file left behind
@@ -131,8 +134,14 @@ TEST_CASE("interphase run of a small interface shear test writes the contract's 
   const std::string columns = slurp(out / "columns.csv");
   CHECK(columns.rfind("snapshot_mm,column,id,x0_mm,y0_mm,x_mm,y_mm,ux_mm,uy_mm\n0.10,1,", 0) == 0);
   CHECK_THAT(columns, Contains("\n0.20,16,"));
-  for (const char* snap : {"start.csv", "shear-0.10mm.csv", "shear-0.20mm.csv", "final.csv"})
+  for (const char* snap : {"start.csv", "shear-0.10mm.csv", "shear-0.20mm.csv", "final.csv"}) {
     CHECK(fs::exists(out / "snapshots" / snap));
+    // Every contact of the sample, the walls' among them (j < 0), beside each snapshot.
+    const std::string contacts = slurp(out / "snapshots" / fs::path(snap).replace_extension().concat("-contacts.csv"));
+    CHECK(contacts.rfind("i,j,x,y,nx,ny,fn,ft,overlap,sliding\n", 0) == 0);
+    CHECK(std::count(contacts.begin(), contacts.end(), '\n') > 100);
+    CHECK_THAT(contacts, Contains(",-1,") && Contains(",-2,"));
+  }
   CHECK(fs::exists(out / "surface.csv"));
   CHECK_FALSE(fs::exists(out / "checkpoint.bin"));  // a finished run leaves none
   // The figures (tools/install-deps installs python3-matplotlib).
@@ -153,7 +162,8 @@ TEST_CASE("interphase run of a small interface shear test writes the contract's 
   REQUIRE(resumed.status == 0);
   CHECK(slurp(split / "series.csv") == series);
   CHECK(slurp(split / "columns.csv") == columns);
-  for (const char* snap : {"start.csv", "shear-0.10mm.csv", "shear-0.20mm.csv", "final.csv"})
+  for (const char* snap : {"start.csv", "shear-0.10mm.csv", "shear-0.20mm.csv", "final.csv", "start-contacts.csv",
+                           "shear-0.10mm-contacts.csv", "final-contacts.csv"})
     CHECK(slurp(split / "snapshots" / snap) == slurp(out / "snapshots" / snap));
   CHECK_THAT(slurp(split / "summary.json"), Contains("\"resumed\": true"));
   // A finished run has nothing to resume; a changed scene refuses to resume.

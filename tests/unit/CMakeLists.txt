@@ -48,6 +48,7 @@ set(test_unit_sources
     strain/test_spacing.cpp
     strain/test_strain_threads.cpp
     strain/test_tensor.cpp
+    io/test_contacts_csv.cpp
     io/test_grid_writer.cpp
     io/test_snapshot_reader.cpp
     analysis/test_band_orientation.cpp

@@ -23,6 +23,7 @@
 #include "interphase/core/engine/state_archive.hpp"
 #include "interphase/core/error.hpp"
 #include "interphase/core/io/atomic_file.hpp"
+#include "interphase/core/io/contacts_csv.hpp"
 #include "interphase/core/io/snapshot.hpp"
 #include "interphase/core/io/snapshot_reader.hpp"
 #include "interphase/core/scene/interface_shear.hpp"
@@ -53,7 +54,7 @@ constexpr const char* columns_header = "snapshot_mm,column,id,x0_mm,y0_mm,x_mm,y
 constexpr const char* checkpoint_name = "checkpoint.bin";
 /// Raise whenever what a checkpoint holds changes: an older checkpoint is then refused by name
 /// instead of being misread.
-constexpr const char* checkpoint_format = "interface shear checkpoint, layout 11";
+constexpr const char* checkpoint_format = "interface shear checkpoint, layout 12";
 constexpr int exit_interrupted = 130;
 
 void append_row(std::string& out, const ShearState& s) {
@@ -231,6 +232,7 @@ class ShearRun {
       record_.initial = io::snapshot_of(world);
       record_.steps_before_shear = world.steps();
       io::write_snapshot_csv(out_ / "snapshots" / "start.csv", record_.initial);
+      io::write_contacts_csv(io::contacts_beside(out_ / "snapshots" / "start.csv"), world.contacts());
       io::write_file_atomically(out_ / "surface.csv", surface_csv(test.surface()));
       write_checkpoint(0.0);
     }
@@ -255,7 +257,9 @@ class ShearRun {
           },
           [&](double u) {
             io::Snapshot snap = io::snapshot_of(world);
-            io::write_snapshot_csv(out_ / "snapshots" / snapshot_file_name(1e3 * u), snap);
+            const fs::path file = out_ / "snapshots" / snapshot_file_name(1e3 * u);
+            io::write_snapshot_csv(file, snap);
+            io::write_contacts_csv(io::contacts_beside(file), world.contacts());
             append_columns(record_.columns, u, test.columns(), record_.initial, snap);
             taken_.emplace_back(1e3 * u, std::move(snap));
           },
@@ -292,6 +296,7 @@ class ShearRun {
     }
     final_ = io::snapshot_of(world);
     io::write_snapshot_csv(out_ / "snapshots" / "final.csv", *final_);
+    io::write_contacts_csv(io::contacts_beside(out_ / "snapshots" / "final.csv"), world.contacts());
     record_.shear_seconds += seconds(clock::now() - shear_start);
     record_.seconds += seconds(clock::now() - session_start_);
     write_summary();

@@ -16,6 +16,7 @@
 
 #include "interphase/core/error.hpp"
 #include "interphase/core/io/atomic_file.hpp"
+#include "interphase/core/io/contacts_csv.hpp"
 #include "interphase/core/io/snapshot.hpp"
 #include "interphase/core/scene/build_world.hpp"
 #include "interphase/core/scene/run_monitor.hpp"
@@ -108,7 +109,13 @@ int run_with(const scene::SceneSpec& spec, const RunOptions& options) {
   // Everything the scene needs has been accepted: only now touch the output directory.
   const fs::path out = options.out_dir;
   fs::create_directories(out / "snapshots");
-  io::write_snapshot_csv(out / "snapshots" / "initial.csv", io::snapshot_of(world));
+  // A snapshot, and its contacts beside it when the scene asks for them (output.contacts).
+  const auto write_snapshot = [&](const std::string& name) {
+    const fs::path file = out / "snapshots" / (name + ".csv");
+    io::write_snapshot_csv(file, io::snapshot_of(world));
+    if (spec.output.contacts) io::write_contacts_csv(io::contacts_beside(file), world.contacts());
+  };
+  write_snapshot("initial");
 
   io::AtomicFile trajectory(out / "trajectory.csv");
   io::AtomicFile series(out / "series.csv");
@@ -160,7 +167,7 @@ int run_with(const scene::SceneSpec& spec, const RunOptions& options) {
       if (s % monitor_every == 0) check_stiffness();
       if (s % spec.output.every == 0) write_rows();
       if (spec.output.snapshot_every > 0 && s % spec.output.snapshot_every == 0)
-        io::write_snapshot_csv(out / "snapshots" / ("step-" + std::to_string(s) + ".csv"), io::snapshot_of(world));
+        write_snapshot("step-" + std::to_string(s));
       progress.update(s, [&] {
         std::ostringstream m;
         m << "t = " << world.time() << " s";
@@ -188,7 +195,7 @@ int run_with(const scene::SceneSpec& spec, const RunOptions& options) {
   if (total_steps % spec.output.every != 0) write_rows();
   trajectory.commit();
   series.commit();
-  io::write_snapshot_csv(out / "snapshots" / "final.csv", io::snapshot_of(world));
+  write_snapshot("final");
 
   const EnergyReport e = world.energy();
   nlohmann::ordered_json j;

@@ -49,6 +49,7 @@ inline void World<Model, Precision>::serialize(Archive& a) {
   a(wall_work_);
   a(steps_);
   a(initialised_);
+  a(pair_results_current_);
   a(stats_);
 }
 

@@ -232,6 +232,69 @@ inline void World<Model, Precision>::for_each_contact(F&& f) const {
 }
 
 template <class Model, PrecisionPolicy Precision>
+inline std::vector<ContactRecord> World<Model, Precision>::contacts() const {
+  if (!initialised_ || !pair_results_current_)
+    throw std::logic_error(initialised_ ? "World::contacts: the neighbour lists were refreshed since the last force "
+                                          "pass; step first"
+                                        : "World::contacts: no force pass yet; initialise() or step first");
+  const auto* x = store_.template data<field::X>();
+  const auto* y = store_.template data<field::Y>();
+  const auto* r = store_.template data<field::Radius>();
+  const auto* id = store_.template data<field::Id>();
+  const auto* mat = store_.template data<field::Material>();
+  // The kernels' forces carry kernel_real's rounding: the Coulomb cap is met to a few of its
+  // units, not exactly, once the force is projected back on the normal.
+  constexpr double cap_tolerance = 64.0 * std::numeric_limits<kernel_real>::epsilon();
+  const auto at_cap = [&](double ft, double fn, double mu) {
+    return std::abs(ft) >= (1.0 - cap_tolerance) * mu * std::max(fn, 0.0);
+  };
+  std::vector<ContactRecord> out;
+  for_each_touching_pair({0, neighbours_.size()}, [&](std::size_t k, std::size_t i, std::size_t j, double overlap) {
+    const double dx = x[j] - x[i], dy = y[j] - y[i];
+    const double d = std::sqrt(dx * dx + dy * dy);
+    ContactRecord c;
+    c.nx = dx / d;
+    c.ny = dy / d;
+    const double fx = pair_fx_[k], fy = pair_fy_[k];
+    c.fn = fx * c.nx + fy * c.ny;
+    c.ft = -fx * c.ny + fy * c.nx;
+    c.x = x[i] + (r[i] - 0.5 * overlap) * c.nx;
+    c.y = y[i] + (r[i] - 0.5 * overlap) * c.ny;
+    c.overlap = overlap;
+    c.i = id[i];
+    c.j = id[j];
+    // Seen from the other side, n and t turn over and so does the force: fn and ft stay.
+    if (c.j < c.i) {
+      std::swap(c.i, c.j);
+      c.nx = -c.nx;
+      c.ny = -c.ny;
+    }
+    c.sliding = at_cap(
+        c.ft, c.fn,
+        Model::has_friction ? table_(static_cast<std::size_t>(mat[i]), static_cast<std::size_t>(mat[j])).sliding : 0.0);
+    out.push_back(c);
+  });
+  for_each_touching_wall([&](const WallContact& w, std::size_t i, const SegmentContact& g) {
+    ContactRecord c;
+    c.i = id[i];
+    c.j = -1 - static_cast<std::int64_t>(w.wall);
+    c.x = g.px;
+    c.y = g.py;
+    c.nx = g.nx;
+    c.ny = g.ny;
+    c.fn = w.fx * g.nx + w.fy * g.ny;
+    c.ft = -w.fx * g.ny + w.fy * g.nx;
+    c.overlap = g.overlap;
+    c.sliding = at_cap(c.ft, c.fn, Model::has_friction ? wall_pair_params(w, i).sliding : 0.0);
+    out.push_back(c);
+  });
+  std::sort(out.begin(), out.end(), [](const ContactRecord& a, const ContactRecord& b) {
+    return std::tie(a.i, a.j, a.x, a.y) < std::tie(b.i, b.j, b.x, b.y);
+  });
+  return out;
+}
+
+template <class Model, PrecisionPolicy Precision>
 inline double World<Model, Precision>::friction_stiffness(const PairParams& p, double s) {
   if constexpr (Model::has_friction) return Model::tangential_slot::stiffness(p, s);
   return 0.0;

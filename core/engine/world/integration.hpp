@@ -127,6 +127,7 @@ inline void World<Model, Precision>::finish_step() noexcept {
   for (const auto& wall : walls_) wall_work_ -= (wall.fx * wall.vx + wall.fy * wall.vy) * dt_;
   time_ += dt_;
   ++steps_;
+  pair_results_current_ = true;
 }
 
 /// Moves the walls by their velocity over a step; returns the farthest any wall now lies

@@ -12,6 +12,7 @@ inline void World<Model, Precision>::rebuild(bool count) {
   // the rebuild's own scratch (the springs carried across it, each thread's new pairs, the
   // cells) takes their place, and the rebuild's peak stays near the state between rebuilds.
   for (auto* v : {&pair_fx_, &pair_fy_, &pair_ti_, &pair_tj_}) release_storage(*v);
+  pair_results_current_ = false;
   try {
     rebuild_lists(count);
   } catch (...) {

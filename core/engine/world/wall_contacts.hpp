@@ -184,6 +184,8 @@ inline void World<Model, Precision>::wall_contacts_of(std::size_t q, WallStep& l
     if constexpr (Model::needs_rotation) body.omega = store_.template data<field::Omega>()[k];
     if constexpr (Model::has_rolling) body.inertia = masses.inertia(k);
     const WallContactForce force = wall_contact_force(model_, p, g, body, w.vx, w.vy, dt_, c.spring_t, c.spring_r);
+    c.fx = force.fx;
+    c.fy = force.fy;
     const auto& centre = centroids_[static_cast<std::size_t>(c.wall)];
     local.forces.push_back({static_cast<std::int32_t>(k), force.fx, force.fy, force.torque,
                             (g.px - centre[0]) * force.fy - (g.py - centre[1]) * force.fx,
