@@ -3,6 +3,7 @@ find_package(Catch2 2.13 REQUIRED)
 add_subdirectory(unit)
 add_subdirectory(cli)
 add_subdirectory(packaging)
+add_subdirectory(vtk)
 
 # Every C++ file as clang-format-14 writes it with .clang-format (skipped without clang-format-14).
 add_test(NAME format COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/format/check_format.sh" "${PROJECT_SOURCE_DIR}")

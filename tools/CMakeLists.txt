@@ -27,6 +27,7 @@ set(INTERPHASE_CLI_SOURCES
   cli/run_interface_shear.cpp
   cli/figures.cpp
   cli/orient_command.cpp
+  cli/fields_command.cpp
   cli/strain_command.cpp
   cli/bands_command.cpp
   cli/band_outputs.cpp

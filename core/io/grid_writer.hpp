@@ -1,14 +1,13 @@
 // Writing strain grids: the strain grid CSV (docs/reference/outputs.md: x,y,owner,ux,uy,exx,
 // eyy,exy,gamma_max,e_vol, then e1,e2,theta1_deg,ratio,inside) and a VTK ImageData file (.vti,
-// XML, ASCII) for ParaView; both written atomically.
+// XML with the values in binary, vtk_xml.hpp) for ParaView; both written atomically.
 #pragma once
 
-#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
-#include <initializer_list>
 #include <ostream>
+#include <span>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -16,6 +15,7 @@
 #include "../strain/field.hpp"
 #include "atomic_file.hpp"
 #include "snapshot.hpp"
+#include "vtk_xml.hpp"
 
 namespace interphase::io {
 
@@ -52,7 +52,6 @@ class ChunkedText {
   std::ostream& out_;
   std::string text_;
 };
-inline void append_finite(std::string& t, double v) { append_number(t, std::isfinite(v) ? v : 0.0); }
 }  // namespace detail
 
 inline void stream_grid_csv(std::ostream& out, const strain::StrainField& f) {
@@ -89,63 +88,53 @@ inline void write_grid_csv(const std::filesystem::path& path, const strain::Stra
   file.commit();
 }
 
-/// The VTK ImageData file of a field: the grid as a one-slice image (origin, spacing), point
-/// arrays displacement (3 components), exx, eyy, exy, gamma_max, e_vol, e1, e2, theta1_deg,
-/// ratio, owner and inside. VTK's ASCII reader cannot parse NaN, so values that are NaN in
-/// the CSV are written as 0 here: use `inside` (Threshold >= 1) to hide masked points.
-inline void stream_grid_vti(std::ostream& out, const strain::StrainField& f) {
+/// The VTK ImageData of a field (vtk_xml.hpp): the grid as a one-slice image (origin, spacing),
+/// point arrays displacement (ux, uy, 0), exx, eyy, exy, gamma_max, e_vol, e1, e2, theta1_deg,
+/// ratio (Float64), owner (Int64) and inside (UInt8), with the CSV's values: the binary block
+/// carries NaN, so the strain arrays are NaN where inside is 0, as in the CSV. The arrays are
+/// computed from `f` as the file is written: `f` must outlive the ImageData's writing.
+[[nodiscard]] inline ImageData grid_image_data(const strain::StrainField& f) {
   const auto& g = f.grid;
-  detail::ChunkedText chunks(out);
-  std::string& t = chunks.text();
-  const auto numbers = [&](std::initializer_list<double> values) {
-    bool first = true;
-    for (const double v : values) {
-      if (!first) t += ' ';
-      detail::append_finite(t, v);
-      first = false;
-    }
+  ImageData image{g.nx, g.ny, g.x0, g.y0, g.dx, g.dy, {}, "gamma_max", "displacement"};
+  const auto scalar = [&](std::string name, auto value) {
+    image.point_data.push_back(DataArray::computed<double>(
+        std::move(name), f.size(), 1, [value](std::size_t k, std::span<double> v) { v[0] = value(k); }));
   };
-  const std::string extent = "0 " + std::to_string(g.nx - 1) + " 0 " + std::to_string(g.ny - 1) + " 0 0";
-  t += "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"1.0\" byte_order=\"LittleEndian\">\n";
-  t += "  <ImageData WholeExtent=\"" + extent + "\" Origin=\"";
-  numbers({g.x0, g.y0, 0.0});
-  t += "\" Spacing=\"";
-  numbers({g.dx, g.dy, g.dx});
-  t += "\">\n    <Piece Extent=\"" + extent + "\">\n      <PointData Scalars=\"gamma_max\" Vectors=\"displacement\">\n";
-  const auto array = [&](std::string_view type, std::string_view name, int components, auto&& value) {
-    t += "        <DataArray type=\"" + std::string(type) + "\" Name=\"" + std::string(name) +
-         "\" NumberOfComponents=\"" + std::to_string(components) + "\" format=\"ascii\">\n";
-    for (std::size_t k = 0; k < f.size(); ++k) {
-      value(k);
-      t += (k + 1) % 8 == 0 || k + 1 == f.size() ? '\n' : ' ';
-      chunks.record_done();
-    }
-    t += "        </DataArray>\n";
+  const auto strain_array = [&](std::string name, double strain::PointStrain::*member) {
+    scalar(std::move(name), [&f, member](std::size_t k) { return f.at(k).*member; });
   };
-  const auto scalar = [&](std::string_view name, double strain::PointStrain::*member) {
-    array("Float64", name, 1, [&](std::size_t k) { detail::append_finite(t, f.at(k).*member); });
-  };
-  array("Float64", "displacement", 3, [&](std::size_t k) { numbers({f.ux[k], f.uy[k], 0.0}); });
-  scalar("exx", &strain::PointStrain::exx);
-  scalar("eyy", &strain::PointStrain::eyy);
-  scalar("exy", &strain::PointStrain::exy);
-  scalar("gamma_max", &strain::PointStrain::gamma_max);
-  scalar("e_vol", &strain::PointStrain::e_vol);
-  scalar("e1", &strain::PointStrain::e1);
-  scalar("e2", &strain::PointStrain::e2);
-  scalar("theta1_deg", &strain::PointStrain::theta1_deg);
-  array("Float64", "ratio", 1, [&](std::size_t k) { detail::append_finite(t, f.owner[k].ratio); });
-  array("Int64", "owner", 1, [&](std::size_t k) { append_number(t, f.owner_id(k)); });
-  array("UInt8", "inside", 1, [&](std::size_t k) { t += f.inside[k] ? '1' : '0'; });
-  t += "      </PointData>\n      <CellData>\n      </CellData>\n    </Piece>\n  </ImageData>\n</VTKFile>\n";
+  image.point_data.push_back(
+      DataArray::computed<double>("displacement", f.size(), 3, [&f](std::size_t k, std::span<double> v) {
+        v[0] = f.ux[k];
+        v[1] = f.uy[k];
+        v[2] = 0.0;
+      }));
+  strain_array("exx", &strain::PointStrain::exx);
+  strain_array("eyy", &strain::PointStrain::eyy);
+  strain_array("exy", &strain::PointStrain::exy);
+  strain_array("gamma_max", &strain::PointStrain::gamma_max);
+  strain_array("e_vol", &strain::PointStrain::e_vol);
+  strain_array("e1", &strain::PointStrain::e1);
+  strain_array("e2", &strain::PointStrain::e2);
+  strain_array("theta1_deg", &strain::PointStrain::theta1_deg);
+  scalar("ratio", [&f](std::size_t k) { return f.owner[k].ratio; });
+  image.point_data.push_back(DataArray::computed<std::int64_t>(
+      "owner", f.size(), 1, [&f](std::size_t k, std::span<std::int64_t> v) { v[0] = f.owner_id(k); }));
+  image.point_data.emplace_back("inside", f.inside);
+  return image;
 }
 
+/// Writes the .vti of a field (grid_image_data): binary, appended (vtk_xml.hpp).
+inline void stream_grid_vti(std::ostream& out, const strain::StrainField& f) { stream_vti(out, grid_image_data(f)); }
+
+/// The bytes of the .vti of a field (stream_grid_vti): XML with a binary block, not text.
 [[nodiscard]] inline std::string grid_vti_text(const strain::StrainField& f) {
   std::ostringstream s;
   stream_grid_vti(s, f);
   return s.str();
 }
 
+/// Writes the .vti of a field to `path` atomically (stream_grid_vti).
 inline void write_grid_vti(const std::filesystem::path& path, const strain::StrainField& f) {
   AtomicFile file(path);
   stream_grid_vti(file.stream(), f);

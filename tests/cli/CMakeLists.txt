@@ -8,6 +8,7 @@ add_executable(
   test_run.cpp
   test_orient.cpp
   test_strain.cpp
+  test_fields.cpp
   test_bands.cpp
   test_sweep.cpp
   test_report.cpp

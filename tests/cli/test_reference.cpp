@@ -119,6 +119,7 @@ reorder_every = 5
 every = 3
 trajectory = false
 snapshot_every = 7
+contacts = true
 
 [initial_state]
 max_overlap_fraction = 0.25

@@ -57,7 +57,7 @@ TEST_CASE("interphase strain writes the grid CSV of the contract and a .vti besi
   const std::string vti = slurp(dir.path() / "fields" / "shear.vti");
   CHECK_THAT(vti,
              Contains("<VTKFile type=\"ImageData\"") && Contains("Name=\"gamma_max\"") && Contains("Name=\"inside\""));
-  CHECK_THAT(vti, !Contains("nan"));
+  CHECK_THAT(vti, Contains("header_type=\"UInt64\"") && Contains("<AppendedData encoding=\"raw\">"));
   for (const auto& entry : fs::recursive_directory_iterator(dir.path()))
     CHECK_THAT(entry.path().string(), !Contains(".tmp-"));
 

@@ -7,6 +7,7 @@
 #   [engine]     core/engine/: lists, walls, World's integration, energy, threads, checkpoints, precision
 #   [scene]      core/scene/: rough surfaces, the interface shear box
 #   [strain]     core/strain/: strain fields from two snapshots
+#   [fields]     core/fields/: coarse-grained continuum fields of a snapshot and its contacts
 #   [io]         core/io/: snapshot readers, strain grid writers
 #   [analysis]   core/analysis/: shear bands, band orientation, stress peaks
 #   [omp]        runs OpenMP regions on several threads and checks they agree with one thread
@@ -48,8 +49,10 @@ set(test_unit_sources
     strain/test_spacing.cpp
     strain/test_strain_threads.cpp
     strain/test_tensor.cpp
+    fields/test_continuum_fields.cpp
     io/test_contacts_csv.cpp
     io/test_grid_writer.cpp
+    io/test_vtk_xml.cpp
     io/test_snapshot_reader.cpp
     analysis/test_band_orientation.cpp
     analysis/test_band_measures.cpp

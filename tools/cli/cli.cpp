@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "bands_command.hpp"
+#include "fields_command.hpp"
 #include "interphase/core/error.hpp"
 #include "interphase/core/version.hpp"
 #include "interphase/kernels/kernel_isa.hpp"
@@ -79,6 +80,8 @@ int interphase_main(int argc, char** argv) {
   CLI::App* orient = add_orient_command(app, orient_args);
   StrainArgs strain_args;
   CLI::App* strain = add_strain_command(app, strain_args);
+  FieldsArgs fields_args;
+  CLI::App* fields = add_fields_command(app, fields_args);
   BandsArgs bands_args;
   CLI::App* bands = add_bands_command(app, bands_args);
   SweepArgs sweep_args;
@@ -127,6 +130,7 @@ int interphase_main(int argc, char** argv) {
     }
     if (orient->parsed()) return run_orient(orient_args, std::cout);
     if (strain->parsed()) return run_strain(strain_args, std::cout);
+    if (fields->parsed()) return run_fields(fields_args, std::cout);
     if (bands->parsed()) return run_bands(bands_args, std::cout);
     if (sweep->parsed()) return run_sweep(sweep_args, std::cout);
     if (scene_keys->parsed()) {

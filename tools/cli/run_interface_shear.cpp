@@ -24,6 +24,7 @@
 #include "interphase/core/error.hpp"
 #include "interphase/core/io/atomic_file.hpp"
 #include "interphase/core/io/contacts_csv.hpp"
+#include "interphase/core/io/fields_writer.hpp"
 #include "interphase/core/io/snapshot.hpp"
 #include "interphase/core/io/snapshot_reader.hpp"
 #include "interphase/core/scene/interface_shear.hpp"
@@ -121,8 +122,8 @@ struct ShearRecord {
     a(initial.time);
     a(initial.step);
     a(initial.id);
-    for (auto* v :
-         {&initial.x, &initial.y, &initial.radius, &initial.rotation, &initial.vx, &initial.vy, &initial.omega})
+    for (auto* v : {&initial.x, &initial.y, &initial.radius, &initial.rotation, &initial.vx, &initial.vy,
+                    &initial.omega, &initial.fx, &initial.fy, &initial.torque, &initial.mass})
       a(*v);
     a(steps_before_shear);
   }
@@ -231,8 +232,7 @@ class ShearRun {
       monitor_->reset_record();  // summary.json reports the shear's deepest overlap and stiffest contacts
       record_.initial = io::snapshot_of(world);
       record_.steps_before_shear = world.steps();
-      io::write_snapshot_csv(out_ / "snapshots" / "start.csv", record_.initial);
-      io::write_contacts_csv(io::contacts_beside(out_ / "snapshots" / "start.csv"), world.contacts());
+      write_state(world, out_ / "snapshots" / "start.csv", record_.initial);
       io::write_file_atomically(out_ / "surface.csv", surface_csv(test.surface()));
       write_checkpoint(0.0);
     }
@@ -257,9 +257,7 @@ class ShearRun {
           },
           [&](double u) {
             io::Snapshot snap = io::snapshot_of(world);
-            const fs::path file = out_ / "snapshots" / snapshot_file_name(1e3 * u);
-            io::write_snapshot_csv(file, snap);
-            io::write_contacts_csv(io::contacts_beside(file), world.contacts());
+            write_state(world, out_ / "snapshots" / snapshot_file_name(1e3 * u), snap);
             append_columns(record_.columns, u, test.columns(), record_.initial, snap);
             taken_.emplace_back(1e3 * u, std::move(snap));
           },
@@ -295,8 +293,7 @@ class ShearRun {
       return interrupt.requested() ? exit_interrupted : 0;
     }
     final_ = io::snapshot_of(world);
-    io::write_snapshot_csv(out_ / "snapshots" / "final.csv", *final_);
-    io::write_contacts_csv(io::contacts_beside(out_ / "snapshots" / "final.csv"), world.contacts());
+    write_state(world, out_ / "snapshots" / "final.csv", *final_);
     record_.shear_seconds += seconds(clock::now() - shear_start);
     record_.seconds += seconds(clock::now() - session_start_);
     write_summary();
@@ -449,6 +446,21 @@ class ShearRun {
                                   io::aligned_to(start, {*final_, (snaps / "final.csv").string(), {}, "csv"})};
     r.start = record_.initial;
     return r;
+  }
+
+  /// A snapshot `snap` of `world` at `file`, with its contacts and its coarse-grained fields
+  /// beside it (NAME-contacts.csv, NAME-fields.csv and .vti: the kernel's default width on
+  /// the strain grid's default spacing, against the start of shearing).
+  template <class World>
+  void write_state(const World& world, const fs::path& file, const io::Snapshot& snap) const {
+    io::write_snapshot_csv(file, snap);
+    const std::vector<ContactRecord> contacts = world.contacts();
+    io::write_contacts_csv(io::contacts_beside(file), contacts);
+    fields::FieldOptions options;
+    options.thickness = spec_.out_of_plane();
+    const bool start = &snap == &record_.initial;
+    const fields::CoarseFields f = fields::coarse_fields(snap, &contacts, start ? nullptr : &record_.initial, options);
+    io::write_fields(io::fields_beside(file), f);
   }
 
   void write_series() const {
