@@ -84,6 +84,7 @@ struct OutputSpec {
   bool trajectory = true;
   std::int64_t snapshot_every = 0;  ///< steps between snapshots; 0 = initial and final only
   bool contacts = false;            ///< NAME-contacts.csv beside each snapshot
+  bool vtk = false;                 ///< a ParaView frame at each snapshot (paraview/, run.pvd)
 };
 
 /// What to do with a listed packing whose grains overlap deeper than allowed at the start.

@@ -120,6 +120,7 @@ every = 3
 trajectory = false
 snapshot_every = 7
 contacts = true
+vtk = true
 
 [initial_state]
 max_overlap_fraction = 0.25

@@ -19,9 +19,9 @@ using namespace interphase::cli_testing;
 
 TEST_CASE("interphase run writes the summary, series, trajectory and snapshots of the contract", "[cli][run]") {
   const TempDir dir;
-  const fs::path file =
-      dir.write("scene.toml",
-                edit(base, "steps = 100", "steps = 100\n\n[output]\nevery = 25\nsnapshot_every = 50\ncontacts = true"));
+  const fs::path file = dir.write(
+      "scene.toml", edit(base, "steps = 100",
+                         "steps = 100\n\n[output]\nevery = 25\nsnapshot_every = 50\ncontacts = true\nvtk = true"));
   const fs::path out = dir.path() / "out";
   const auto r = run_main({"run", file.string(), "--out", out.string(), "--threads", "1"});
   INFO(r.err);
@@ -45,7 +45,14 @@ TEST_CASE("interphase run writes the summary, series, trajectory and snapshots o
     CHECK(std::count(s.begin(), s.end(), '\n') == 3);
     const std::string contacts = slurp(out / "snapshots" / fs::path(snap).replace_extension().concat("-contacts.csv"));
     CHECK(contacts.rfind("i,j,x,y,nx,ny,fn,ft,overlap,sliding\n", 0) == 0);
+    for (const char* part : {"-particles.vtp", "-contacts.vtp", "-walls.vtp"})
+      CHECK(fs::exists(out / "paraview" / fs::path(snap).replace_extension().concat(part)));
   }
+  // The frames at steps 0, 50 and 100, three parts each: final.csv is step 100's state, written
+  // but not listed twice.
+  const std::string pvd = slurp(out / "paraview" / "run.pvd");
+  CHECK(std::count(pvd.begin(), pvd.end(), '\n') == 5 + 3 * 3);
+  CHECK_THAT(pvd, Contains("file=\"step-100-particles.vtp\"") && !Contains("final-particles"));
   for (const auto& entry : fs::recursive_directory_iterator(out))
     CHECK_THAT(entry.path().string(), !Contains(".tmp-"));  // no temporary file left behind
 }
@@ -162,9 +169,15 @@ TEST_CASE("interphase run of a small interface shear test writes the contract's 
   REQUIRE(resumed.status == 0);
   CHECK(slurp(split / "series.csv") == series);
   CHECK(slurp(split / "columns.csv") == columns);
-  for (const char* snap : {"start.csv", "shear-0.10mm.csv", "shear-0.20mm.csv", "final.csv", "start-contacts.csv",
-                           "shear-0.10mm-contacts.csv", "final-contacts.csv"})
+  for (const char* snap :
+       {"start.csv", "shear-0.10mm.csv", "shear-0.20mm.csv", "final.csv", "start-contacts.csv",
+        "shear-0.10mm-contacts.csv", "final-contacts.csv", "shear-0.10mm-fields.csv", "final-fields.vti"})
     CHECK(slurp(split / "snapshots" / snap) == slurp(out / "snapshots" / snap));
+  // ParaView's series too: the frames of the first session listed again, the rest written.
+  for (const char* file : {"run.pvd", "start-particles.vtp", "shear-0.20mm-contacts.vtp", "final-walls.vtp"})
+    CHECK(slurp(split / "paraview" / file) == slurp(out / "paraview" / file));
+  const std::string pvd = slurp(out / "paraview" / "run.pvd");
+  CHECK(std::count(pvd.begin(), pvd.end(), '\n') == 5 + 4 * 4);  // start, 0.10, 0.20 and final mm, four parts each
   CHECK_THAT(slurp(split / "summary.json"), Contains("\"resumed\": true"));
   // A finished run has nothing to resume; a changed scene refuses to resume.
   const auto again = run_main({"run", "--resume", split.string(), "--no-progress"});

@@ -14,9 +14,9 @@ add_test(NAME vtk_readers
                  "${CMAKE_CURRENT_BINARY_DIR}/samples")
 set_tests_properties(vtk_readers PROPERTIES LABELS "io" SKIP_RETURN_CODE 77)
 
-# What a run writes: the fields of an interface shear run's last snapshot.
-add_test(NAME vtk_run_fields
-         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/check_run_fields.sh" "$<TARGET_FILE:interphase_exe>"
+# What a run writes: an interface shear run's fields grid, its ParaView frame and run.pvd.
+add_test(NAME vtk_run_outputs
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/check_run_outputs.sh" "$<TARGET_FILE:interphase_exe>"
                  "${INTERPHASE_VTK_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/check_vtk_files.py"
                  "${PROJECT_SOURCE_DIR}/tests/cli/tiny-shear.toml" "${CMAKE_CURRENT_BINARY_DIR}/run")
-set_tests_properties(vtk_run_fields PROPERTIES LABELS "io" SKIP_RETURN_CODE 77)
+set_tests_properties(vtk_run_outputs PROPERTIES LABELS "io" SKIP_RETURN_CODE 77)

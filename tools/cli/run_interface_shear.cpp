@@ -25,6 +25,7 @@
 #include "interphase/core/io/atomic_file.hpp"
 #include "interphase/core/io/contacts_csv.hpp"
 #include "interphase/core/io/fields_writer.hpp"
+#include "interphase/core/io/paraview.hpp"
 #include "interphase/core/io/snapshot.hpp"
 #include "interphase/core/io/snapshot_reader.hpp"
 #include "interphase/core/scene/interface_shear.hpp"
@@ -206,6 +207,7 @@ class ShearRun {
     fs::create_directories(out_ / "snapshots");
     auto& test = *test_;
     auto& world = test.world();
+    if (resumed_) relist_paraview_frames();
     if (!resumed_) {
       Progress progress(options_.progress, 1);
       status_.update({"preparing", 0.0, 1e3 * spec_.shear_displacement});
@@ -232,7 +234,7 @@ class ShearRun {
       monitor_->reset_record();  // summary.json reports the shear's deepest overlap and stiffest contacts
       record_.initial = io::snapshot_of(world);
       record_.steps_before_shear = world.steps();
-      write_state(world, out_ / "snapshots" / "start.csv", record_.initial);
+      write_state(world, "start", 0.0, record_.initial);
       io::write_file_atomically(out_ / "surface.csv", surface_csv(test.surface()));
       write_checkpoint(0.0);
     }
@@ -257,7 +259,7 @@ class ShearRun {
           },
           [&](double u) {
             io::Snapshot snap = io::snapshot_of(world);
-            write_state(world, out_ / "snapshots" / snapshot_file_name(1e3 * u), snap);
+            write_state(world, fs::path(snapshot_file_name(1e3 * u)).stem().string(), 1e3 * u, snap);
             append_columns(record_.columns, u, test.columns(), record_.initial, snap);
             taken_.emplace_back(1e3 * u, std::move(snap));
           },
@@ -293,7 +295,7 @@ class ShearRun {
       return interrupt.requested() ? exit_interrupted : 0;
     }
     final_ = io::snapshot_of(world);
-    write_state(world, out_ / "snapshots" / "final.csv", *final_);
+    write_state(world, "final", 1e3 * test.shear_displacement(), *final_);
     record_.shear_seconds += seconds(clock::now() - shear_start);
     record_.seconds += seconds(clock::now() - session_start_);
     write_summary();
@@ -448,11 +450,13 @@ class ShearRun {
     return r;
   }
 
-  /// A snapshot `snap` of `world` at `file`, with its contacts and its coarse-grained fields
-  /// beside it (NAME-contacts.csv, NAME-fields.csv and .vti: the kernel's default width on
-  /// the strain grid's default spacing, against the start of shearing).
+  /// Snapshot `snap` of `world`, snapshots/NAME.csv, at `u_mm` of shear, with its contacts and
+  /// coarse-grained fields beside it (NAME-contacts.csv, NAME-fields.csv and .vti: the kernel's
+  /// default width on the strain grid's default spacing, against the start of shearing) and
+  /// its frame for ParaView (paraview/, listed in run.pvd at u_mm).
   template <class World>
-  void write_state(const World& world, const fs::path& file, const io::Snapshot& snap) const {
+  void write_state(const World& world, const std::string& name, double u_mm, const io::Snapshot& snap) {
+    const fs::path file = out_ / "snapshots" / (name + ".csv");
     io::write_snapshot_csv(file, snap);
     const std::vector<ContactRecord> contacts = world.contacts();
     io::write_contacts_csv(io::contacts_beside(file), contacts);
@@ -460,7 +464,25 @@ class ShearRun {
     options.thickness = spec_.out_of_plane();
     const bool start = &snap == &record_.initial;
     const fields::CoarseFields f = fields::coarse_fields(snap, &contacts, start ? nullptr : &record_.initial, options);
-    io::write_fields(io::fields_beside(file), f);
+    const fs::path grid = io::fields_beside(file);
+    io::write_fields(grid, f);
+    const auto last = paraview_.last_time();
+    paraview_.write({u_mm, name, &snap, start ? nullptr : &record_.initial, contacts, world.walls(),
+                     io::vti_beside(grid), !last || std::abs(*last - u_mm) > 1e-9});
+  }
+
+  /// A resumed run's ParaView series: the frames its earlier sessions wrote (the start and the
+  /// snapshots up to the checkpoint's displacement), listed again.
+  void relist_paraview_frames() {
+    const auto grid_of = [&](const std::string& name) {
+      return io::vti_beside(io::fields_beside(out_ / "snapshots" / (name + ".csv")));
+    };
+    paraview_.list(0.0, "start", grid_of("start"));
+    for (const double u : spec_.snapshot_displacements)
+      if (u <= test_->shear_displacement()) {
+        const std::string name = fs::path(snapshot_file_name(1e3 * u)).stem().string();
+        paraview_.list(1e3 * u, name, grid_of(name));
+      }
   }
 
   void write_series() const {
@@ -574,6 +596,7 @@ class ShearRun {
   InterfaceShearSpec spec_;
   RunOptions options_;
   fs::path out_;
+  io::ParaviewSeries paraview_{out_};  ///< after out_, which it is built from
   std::optional<InterfaceShearTest<Model, Precision>> test_;
   ShearRecord record_;
   bool resumed_ = false;

@@ -11,12 +11,14 @@
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 
 #include "interphase/core/error.hpp"
 #include "interphase/core/io/atomic_file.hpp"
 #include "interphase/core/io/contacts_csv.hpp"
+#include "interphase/core/io/paraview.hpp"
 #include "interphase/core/io/snapshot.hpp"
 #include "interphase/core/scene/build_world.hpp"
 #include "interphase/core/scene/run_monitor.hpp"
@@ -109,11 +111,22 @@ int run_with(const scene::SceneSpec& spec, const RunOptions& options) {
   // Everything the scene needs has been accepted: only now touch the output directory.
   const fs::path out = options.out_dir;
   fs::create_directories(out / "snapshots");
-  // A snapshot, and its contacts beside it when the scene asks for them (output.contacts).
+  // A snapshot, its contacts beside it (output.contacts) and its ParaView frame (output.vtk,
+  // listed in paraview/run.pvd at the simulated time).
+  std::optional<io::Snapshot> first_frame;  // the displacements are from it
+  io::ParaviewSeries paraview(out);
   const auto write_snapshot = [&](const std::string& name) {
     const fs::path file = out / "snapshots" / (name + ".csv");
-    io::write_snapshot_csv(file, io::snapshot_of(world));
-    if (spec.output.contacts) io::write_contacts_csv(io::contacts_beside(file), world.contacts());
+    const io::Snapshot snap = io::snapshot_of(world);
+    io::write_snapshot_csv(file, snap);
+    if (!spec.output.contacts && !spec.output.vtk) return;
+    const std::vector<ContactRecord> contacts = world.contacts();
+    if (spec.output.contacts) io::write_contacts_csv(io::contacts_beside(file), contacts);
+    if (!spec.output.vtk) return;
+    if (!first_frame) first_frame = snap;
+    const auto last = paraview.last_time();
+    paraview.write({world.time(), name, &snap, &*first_frame, contacts, world.walls(), std::nullopt,
+                    !last || *last != world.time()});
   };
   write_snapshot("initial");
 

@@ -174,7 +174,10 @@ std::vector<TableDoc> generic_tables(const scene::SceneSpec& g) {
         key("snapshot_every", integer_t, integer(g.output.snapshot_every), "steps", ">= 0",
             "Steps between snapshots; 0 = the initial and final ones only."),
         key("contacts", boolean_t, boolean(g.output.contacts), "-", "`true`, `false`",
-            "Whether to write NAME-contacts.csv (every touching contact, with its forces) beside each snapshot.")}},
+            "Whether to write NAME-contacts.csv (every touching contact, with its forces) beside each snapshot."),
+        key("vtk", boolean_t, boolean(g.output.vtk), "-", "`true`, `false`",
+            "Whether to write a ParaView frame (particles, contacts and walls as .vtp) at each snapshot, listed in "
+            "paraview/run.pvd.")}},
       {"initial_state",
        false,
        "How the listed packing is judged before the run begins (nothing is written if it is refused).",

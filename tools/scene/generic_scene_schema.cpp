@@ -326,6 +326,7 @@ SceneSpec read_generic_scene(const Ctx& c, const toml::table& root) {
   spec.output.snapshot_every =
       out.opt("snapshot_every", out.integer(at_least_zero)).value_or(spec.output.snapshot_every);
   spec.output.contacts = out.opt("contacts", out.boolean()).value_or(spec.output.contacts);
+  spec.output.vtk = out.opt("vtk", out.boolean()).value_or(spec.output.vtk);
 
   const Table init = top.table("initial_state", initial_state_keys);
   spec.initial_state.max_overlap_fraction =

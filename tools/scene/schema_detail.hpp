@@ -33,7 +33,8 @@ inline constexpr std::array<std::string_view, 1> particles_file_keys{"path"};
 inline constexpr std::array<std::string_view, 4> wall_keys{"name", "points", "material", "velocity"};
 inline constexpr std::array<std::string_view, 5> time_keys{"dt", "safety", "duration", "steps", "working_force"};
 inline constexpr std::array<std::string_view, 2> neighbour_keys{"skin", "reorder_every"};
-inline constexpr std::array<std::string_view, 4> output_keys{"every", "trajectory", "snapshot_every", "contacts"};
+inline constexpr std::array<std::string_view, 5> output_keys{"every", "trajectory", "snapshot_every", "contacts",
+                                                             "vtk"};
 inline constexpr std::array<std::string_view, 2> initial_state_keys{"max_overlap_fraction", "overlaps"};
 
 inline constexpr std::array<Choice<scene::RollingModel>, 2> rolling_models{
