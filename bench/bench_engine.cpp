@@ -1,11 +1,12 @@
 // Engine benchmarks: the contact kernel (SIMD against scalar), the cell list, and a full step
-// on dense packings at one and two threads. Run: build/bench/bench/bench_engine
+// on dense packings at one and two threads, with and without walls. Run: build/bench/bench/bench_engine
 #include <benchmark/benchmark.h>
 
 #include <omp.h>
 
 #include <cmath>
 #include <cstdint>
+#include <random>
 #include <vector>
 
 #include "packings.hpp"
@@ -129,6 +130,56 @@ void ceiling_gather(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(2 * m));
 }
 
+/// dense_packing's lattice, `rows` rows of n / rows disks, between a floor and a ceiling
+/// (polylines of one segment per lattice spacing) that every disk of the first and last row
+/// touches (overlap up to about 0.2 % of a diameter).
+template <class Model>
+World<Model> walled_strip(std::size_t n, std::size_t rows, unsigned seed = 1) {
+  const ElasticMaterial m = bench::quartz();
+  PairTable table(1);
+  table.set(0, 0, make_pair_params(m, m, 0.5, 0.1));
+  Model model;
+  if constexpr (Model::has_damping) model.damping = {0.5, 0.5};
+  World<Model> w(model, {m}, table);
+  w.reserve(n);
+  const std::size_t nx = n / rows;
+  const double s = 1.0e-3;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::size_t id = 0;
+  for (std::size_t j = 0; j < rows; ++j)
+    for (std::size_t i = 0; i < nx; ++i, ++id) {
+      const double x = (static_cast<double>(i) + 0.5 * static_cast<double>(j % 2)) * s;
+      const double y = static_cast<double>(j) * s * std::sqrt(3.0) / 2.0;
+      const double r = 0.5 * s * (1.0 + 0.002 * u(rng) - 0.0008);
+      w.add_particle(static_cast<std::int64_t>(id), x, y, r, 0, 1e-3 * (u(rng) - 0.5), 1e-3 * (u(rng) - 0.5),
+                     0.1 * (u(rng) - 0.5));
+    }
+  const double top = static_cast<double>(rows - 1) * s * std::sqrt(3.0) / 2.0;
+  std::vector<double> xs, yb, yt;
+  for (std::size_t i = 0; i <= nx + 1; ++i) {
+    xs.push_back((static_cast<double>(i) - 1.0) * s);
+    yb.push_back(-0.4995 * s);
+    yt.push_back(top + 0.4995 * s);
+  }
+  w.add_wall(Wall::polyline("floor", xs, yb, 0));
+  w.add_wall(Wall::polyline("ceiling", xs, yt, 0));
+  w.set_skin(0.1 * s);
+  w.set_time_step(0.2 * w.mode_steps_at_force(1.0).critical());
+  w.initialise();
+  return w;
+}
+
+template <class Model>
+void wall_step(benchmark::State& state) {
+  omp_set_num_threads(1);
+  auto w = walled_strip<Model>(static_cast<std::size_t>(state.range(0)), static_cast<std::size_t>(state.range(1)));
+  for (auto _ : state) w.step();
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * state.range(0));
+  state.counters["wall_contacts_per_particle"] =
+      static_cast<double>(w.wall_contacts().size()) / static_cast<double>(w.size());
+  state.counters["pairs_per_particle"] = static_cast<double>(w.neighbours().size()) / static_cast<double>(w.size());
+}
 }  // namespace
 
 BENCHMARK_TEMPLATE(ceiling_divide_sqrt, 0)->Name("ceiling/divide");
@@ -168,6 +219,14 @@ BENCHMARK_TEMPLATE(full_step, NoRollingModel)
 BENCHMARK_TEMPLATE(full_step, FrictionlessModel)
     ->Args({8000, 1})
     ->Args({64000, 1})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
+
+// The step with walls: 0.49 wall contacts a particle (every disk of 4 rows touches the floor
+// or the ceiling) and 0.042 (40 rows, about an interface shear sample's share).
+BENCHMARK_TEMPLATE(wall_step, FullModel)
+    ->Args({8000, 4})
+    ->Args({8000, 40})
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime();
 

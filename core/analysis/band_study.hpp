@@ -41,6 +41,7 @@
 #include <vector>
 
 #include "band_measures.hpp"
+#include "field_bands.hpp"
 #include "interphase/core/io/snapshot_data.hpp"
 #include "interphase/core/strain/strain.hpp"
 #include "method_sharpness.hpp"
@@ -105,6 +106,7 @@ struct BandStudyOptions {
   BandOptions thresholds;              ///< shear_band.hpp's thresholds
   BandMeasureOptions measures;         ///< band_measures.hpp's
   CrossProfileOptions cross_profile;   ///< method_sharpness.hpp's
+  double field_width_d50 = 1.0;        ///< the coarse-graining kernel's width for field_bands.hpp
 };
 
 /// Which of the record's peaks the study used.
@@ -125,6 +127,7 @@ struct SnapshotBands {
   /// Between sharpness_from_mm and sharpness_to_mm: the rupture bands found at either end
   /// (left first), each method's width across them.
   std::vector<BandSharpness> sharpness;
+  FieldBands fields;  ///< field_bands.hpp's: rotation, dilation and D2min from the start
 };
 
 /// One row of the paper's orientation tables (3.2 for S2, 3.3 for the right end): the observed
@@ -348,6 +351,7 @@ namespace detail {
           "columns.csv has no rows for column " + std::to_string(options.column) + " at " + s.label + " mm";
     b.strain = strain_band(b.nearest, frame, o);
     b.measures = band_measures(b.column.bins, b.nearest, frame, out.valley_depth_d50, options.measures, o);
+    b.fields = field_bands(record.start, s.particles, frame, o, {options.field_width_d50, options.spacing_d50});
     b.mound = mound_of(b.nearest, b.strain, frame, o);
     b.s2 = s2_orientation(b.nearest, b.strain, frame, o);
     b.left = rupture_orientation(b.nearest, b.strain, frame, SurfaceEnd::left, o);

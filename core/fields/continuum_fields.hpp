@@ -44,6 +44,9 @@ struct FieldOptions {
   /// How far the grid reaches past the particles, m; 0: the kernel's reach. A width sweep
   /// gives every width the widest one's, so that all share one grid.
   double grid_margin = 0.0;
+  /// The grid itself, instead of one over the particles: fields of two snapshots on one grid
+  /// (a change of solid fraction, say).
+  std::optional<strain::Grid> grid;
 };
 
 /// The fields on their grid, as named columns of one value per grid point (row by row from the
@@ -117,7 +120,7 @@ struct Fabric {
   CoarseFields f;
   f.d50 = strain::median_diameter(p);
   f.kernel = {o.kernel, o.width_d50 * f.d50};
-  f.grid = fields_grid(p, o.spacing, o.grid_margin > 0.0 ? o.grid_margin : f.kernel.reach());
+  f.grid = o.grid ? *o.grid : fields_grid(p, o.spacing, o.grid_margin > 0.0 ? o.grid_margin : f.kernel.reach());
   const strain::Grid& g = f.grid;
   const std::size_t n = s.size();
   const bool masses = s.has_mass();
@@ -161,16 +164,21 @@ struct Fabric {
   };
   Accumulator grains(g, f.kernel, particle_channels);
   std::vector<double> v(particle_channels);
+  // A snapshot built by hand may leave out the velocities: zero, as a reader takes them.
+  const auto or_zero = [n](const std::vector<double>& values, std::size_t k) {
+    return values.size() == n ? values[k] : 0.0;
+  };
   for (std::size_t k = 0; k < n; ++k) {
     const double m = masses ? s.mass[k] : 0.0;
+    const double vx = or_zero(s.vx, k), vy = or_zero(s.vy, k);
     v[area] = std::numbers::pi * s.radius[k] * s.radius[k];
     v[count] = 1.0;
     v[mass] = m;
-    v[px] = m * s.vx[k], v[py] = m * s.vy[k];
-    v[mxx] = m * s.vx[k] * s.vx[k], v[mxy] = m * s.vx[k] * s.vy[k], v[myy] = m * s.vy[k] * s.vy[k];
+    v[px] = m * vx, v[py] = m * vy;
+    v[mxx] = m * vx * vx, v[mxy] = m * vx * vy, v[myy] = m * vy * vy;
     v[contacts_of] = z[k];
     v[rotation] = s.rotation[k];
-    v[spin] = s.omega[k];
+    v[spin] = or_zero(s.omega, k);
     v[increment] = reference ? s.rotation[k] - reference->rotation[k] : 0.0;
     const bool defined = reference && std::isfinite(d2[k]);
     v[non_affine] = defined ? d2[k] : 0.0;

@@ -58,6 +58,7 @@ set(test_unit_sources
     analysis/test_band_measures.cpp
     analysis/test_band_study.cpp
     analysis/test_ensemble_statistics.cpp
+    analysis/test_field_bands.cpp
     analysis/test_method_sharpness.cpp
     analysis/test_shear_band.cpp
     analysis/test_stress_peak.cpp)

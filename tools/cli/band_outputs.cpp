@@ -63,6 +63,23 @@ json strain_json(const an::StrainBand& s) {
   return j;
 }
 
+/// The fields' bands (field_bands.hpp): each one's edges and, with `rows`, its profile.
+json field_bands_json(const an::FieldBands& f, bool rows) {
+  json j;
+  j["width_d50"] = f.width_d50;
+  for (const auto& [name, band] :
+       {std::pair{"rotation", &f.rotation}, std::pair{"dilation", &f.dilation}, std::pair{"d2min", &f.d2min}}) {
+    json b = edges_json(band->edges);
+    if (rows) {
+      json each = json::array();
+      for (const auto& r : band->rows) each.push_back({r.z, r.value});
+      b["rows_z_value"] = std::move(each);
+    }
+    j[name] = std::move(b);
+  }
+  return j;
+}
+
 json height_json(const an::BandHeight& h) {
   json j;
   j["found"] = h.found;
@@ -331,7 +348,9 @@ void write_band_study(const fs::path& dir, const an::BandStudy& study, json summ
        "z "
        "+ A (1 - tanh(z / w)); knee: of a continuous two-line fit. Strain, at the last snapshot (Figure 3.10): "
        "half_maximum as strain_thickness; strips: the same rule in strips of 5 D50 along x, their max, 90th "
-       "percentile and median"},
+       "percentile and median. Fields, at the last snapshot: the same rule on the row means over the rough section "
+       "of |rotation since the start| (rotation), the solid fraction's fall since the start (dilation) and D2min in "
+       "D50^2 (field_bands.hpp; a Gaussian of width_d50)"},
       {"method_sharpness",
        "each rupture band found (nearest method, study grid) at 0.5 to 1 mm gives a line; across it, gamma_max of "
        "each method (Green, on the study grid and on half its spacing) averaged along the band; width: the full "
@@ -354,7 +373,8 @@ void write_band_study(const fs::path& dir, const an::BandStudy& study, json summ
                         {"column_snapshot_mm", column_stage.u_mm},
                         {"strain_snapshot_mm", strain_stage.u_mm},
                         {"column", column_measures_json(column_stage.column, column_stage.measures)},
-                        {"strain", strain_measures_json(strain_stage.strain, strain_stage.measures)}};
+                        {"strain", strain_measures_json(strain_stage.strain, strain_stage.measures)},
+                        {"fields", field_bands_json(strain_stage.fields, false)}};
   j["localisation"] = {
       {"first_snapshot_mm", study.first_localised ? json(study.snapshots[*study.first_localised].u_mm) : json(nullptr)},
       {"definition",
@@ -395,6 +415,7 @@ void write_band_study(const fs::path& dir, const an::BandStudy& study, json summ
     s["strain"] = strain_json(b.strain);
     s["measures"] = {{"column", column_measures_json(b.column, b.measures)},
                      {"strain", strain_measures_json(b.strain, b.measures)}};
+    s["field_bands"] = field_bands_json(b.fields, true);
     s["mound"] = mound_json(b.mound, frame);
     s["S2"] = axis_json(b.s2);
     s["rupture_right"] = axis_json(b.right.band);
