@@ -85,6 +85,9 @@ struct InterfaceShearSpec {
   double safety = default_safety;    ///< time step as a fraction of the damped critical step at the working load
   double output_interval = 0.01e-3;  ///< shear displacement between rows of series.csv, m
   double checkpoint_minutes = 10.0;  ///< wall time between checkpoints while shearing; 0 = none
+  /// Frames of figures/shear.mp4, evenly spaced from the start to the end of the shear
+  /// (written when the run draws its figures); 0 = no animation.
+  int frames = 100;
   double servo_relaxation = 0.5;  ///< alpha of the servo: fraction of the stress error corrected in its time constant
   // Preparation.
   double expected_porosity = 0.13;              ///< what preparation reaches when target_porosity cannot be

@@ -147,6 +147,7 @@ max_overlap_fraction = 0.5
 safety = 0.3
 output_interval = 2.0e-5
 checkpoint_minutes = 0.0
+frames = 24
 
 [interface_shear.surface]
 kind = "irregular"

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -152,8 +153,20 @@ TEST_CASE("interphase run of a small interface shear test writes the contract's 
   CHECK(fs::exists(out / "surface.csv"));
   CHECK_FALSE(fs::exists(out / "checkpoint.bin"));  // a finished run leaves none
   // The figures (tools/install-deps installs python3-matplotlib).
-  for (const char* fig : {"stress_ratio_dilation.png", "columns.png", "column_profile.png"})
+  for (const char* fig : {"stress_ratio_dilation.png", "columns.png", "column_profile.png", "force_chains-0.10mm.png",
+                          "fields-0.20mm.png", "force_chains-final.png"})
     CHECK(fs::exists(out / "figures" / fig));
+  // The animation (tools/install-deps installs ffmpeg): the scene's 5 frames, decoded by
+  // ffprobe; the frames it was made from are gone.
+  REQUIRE(fs::exists(out / "figures" / "shear.mp4"));
+  CHECK_FALSE(fs::exists(out / "frames"));
+  const fs::path probe = dir.path() / "probe.txt";
+  const std::string command =
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames "
+      "-of csv=p=0 '" +
+      (out / "figures" / "shear.mp4").string() + "' > '" + probe.string() + "'";
+  REQUIRE(std::system(command.c_str()) == 0);
+  CHECK(slurp(probe) == "5\n");
 
   // Stopped at 0.1 mm and resumed on another thread count: the same outputs, to the byte.
   const fs::path split = dir.path() / "split";

@@ -15,6 +15,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 
 #include "band_outputs.hpp"
 #include "figures.hpp"
@@ -235,6 +236,7 @@ class ShearRun {
       record_.initial = io::snapshot_of(world);
       record_.steps_before_shear = world.steps();
       write_state(world, "start", 0.0, record_.initial);
+      write_due_frames(world, 0.0);
       io::write_file_atomically(out_ / "surface.csv", surface_csv(test.surface()));
       write_checkpoint(0.0);
     }
@@ -251,6 +253,7 @@ class ShearRun {
       test.shear(
           [&](const ShearState& s) {
             record_.add(s);
+            write_due_frames(world, s.shear_displacement);
             status_.update({"shearing", 1e3 * s.shear_displacement, 1e3 * spec_.shear_displacement});
             progress.report((s.shear_displacement - done_before) / (spec_.shear_displacement - done_before), [&] {
               return "shearing, " + mm_label(1e3 * s.shear_displacement) + " of " +
@@ -296,12 +299,16 @@ class ShearRun {
     }
     final_ = io::snapshot_of(world);
     write_state(world, "final", 1e3 * test.shear_displacement(), *final_);
+    write_due_frames(world, spec_.shear_displacement);  // the last frame, if no row reached the end
     record_.shear_seconds += seconds(clock::now() - shear_start);
     record_.seconds += seconds(clock::now() - session_start_);
     write_summary();
     fs::remove(out_ / checkpoint_name);
     analyse_bands();
-    if (options_.figures) draw_run_figures(out_, std::cout);
+    if (options_.figures && draw_run_figures(out_, std::cout) && fs::exists(out_ / "figures" / "shear.mp4"))
+      fs::remove_all(out_ / "frames");  // drawn into the animation, whose frames they were
+    else if (options_.figures && fs::exists(out_ / "figures" / "shear.gif"))
+      fs::remove_all(out_ / "frames");
     status_.update({"finished", 1e3 * test.shear_displacement(), 1e3 * spec_.shear_displacement});
     return 0;
   }
@@ -471,6 +478,63 @@ class ShearRun {
                      io::vti_beside(grid), !last || std::abs(*last - u_mm) > 1e-9});
   }
 
+  /// The animation's frames due by shear displacement `u` (m): frame k of N at k D / (N - 1),
+  /// D the whole shear, written when the run draws its figures. frames/frame-KKKK.csv has each
+  /// grain's x,y,radius and ux since the start (m, in the start's order);
+  /// frame-KKKK-chains.csv the pair contacts whose normal force exceeds the mean (i,j their rows,
+  /// fn in N); frames.csv each frame's displacement in mm.
+  template <class World>
+  void write_due_frames(const World& world, double u) {
+    const int n = spec_.frames;
+    if (!options_.figures || n < 2) return;
+    const double step = spec_.shear_displacement / (n - 1);
+    if (next_frame_ < 0) next_frame_ = resumed_ ? static_cast<int>(std::floor(u / step + 1e-9)) + 1 : 0;
+    const fs::path dir = out_ / "frames";
+    while (next_frame_ < n && u >= next_frame_ * step - 1e-12) {
+      fs::create_directories(dir);
+      const io::Snapshot now = io::snapshot_of(world);
+      std::string grains = "x,y,radius,ux\n";
+      for (std::size_t k = 0; k < now.size(); ++k) {
+        for (const double v : {now.x[k], now.y[k], now.radius[k]}) {
+          io::append_number(grains, v);
+          grains += ',';
+        }
+        io::append_number(grains, now.x[k] - record_.initial.x[k]);
+        grains += '\n';
+      }
+      std::unordered_map<std::int64_t, std::int64_t> row;
+      for (std::size_t k = 0; k < now.size(); ++k) row.emplace(now.id[k], static_cast<std::int64_t>(k));
+      const std::vector<ContactRecord> contacts = world.contacts();
+      double mean = 0.0, pairs = 0.0;
+      for (const ContactRecord& c : contacts)
+        if (!c.with_wall()) mean += c.fn, pairs += 1.0;
+      mean = pairs > 0.0 ? mean / pairs : 0.0;
+      std::string chains = "i,j,fn\n";
+      for (const ContactRecord& c : contacts) {
+        if (c.with_wall() || !(c.fn > mean)) continue;
+        io::append_number(chains, row.at(c.i));
+        chains += ',';
+        io::append_number(chains, row.at(c.j));
+        chains += ',';
+        io::append_number(chains, c.fn);
+        chains += '\n';
+      }
+      char name[32];
+      std::snprintf(name, sizeof name, "frame-%04d", next_frame_);
+      io::write_file_atomically(dir / (std::string(name) + ".csv"), grains);
+      io::write_file_atomically(dir / (std::string(name) + "-chains.csv"), chains);
+      std::string list = "frame,shear_displacement_mm\n";
+      for (int k = 0; k <= next_frame_; ++k) {
+        io::append_number(list, static_cast<std::int64_t>(k));
+        list += ',';
+        io::append_number(list, 1e3 * k * step);
+        list += '\n';
+      }
+      io::write_file_atomically(dir / "frames.csv", list);
+      ++next_frame_;
+    }
+  }
+
   /// A resumed run's ParaView series: the frames its earlier sessions wrote (the start and the
   /// snapshots up to the checkpoint's displacement), listed again.
   void relist_paraview_frames() {
@@ -597,6 +661,7 @@ class ShearRun {
   RunOptions options_;
   fs::path out_;
   io::ParaviewSeries paraview_{out_};  ///< after out_, which it is built from
+  int next_frame_ = -1;                ///< the animation's next frame; -1: not yet known
   std::optional<InterfaceShearTest<Model, Precision>> test_;
   ShearRecord record_;
   bool resumed_ = false;

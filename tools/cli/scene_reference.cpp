@@ -239,7 +239,10 @@ std::vector<TableDoc> interface_shear_tables(const scene::InterfaceShearSpec& s)
         key("output_interval", number_t, number(s.output_interval), "m", positive,
             "Shear displacement between rows of series.csv."),
         key("checkpoint_minutes", number_t, number(s.checkpoint_minutes), "min", non_negative,
-            "Wall-clock time between checkpoints while shearing; 0 = none.")}},
+            "Wall-clock time between checkpoints while shearing; 0 = none."),
+        key("frames", integer_t, integer(s.frames), "-", "0, or [2, 100000]",
+            "Frames of figures/shear.mp4 (figures/shear.gif without ffmpeg), evenly spaced over the shear; written "
+            "when the run draws its figures; 0 = no animation.")}},
       {"interface_shear.surface",
        false,
        "The rough section of the lower boundary, in D50 units.",

@@ -1,5 +1,6 @@
 // See sweep_command.hpp.
 #include "sweep_command.hpp"
+#include <algorithm>
 
 #include <fcntl.h>
 #include <spawn.h>
@@ -99,6 +100,10 @@ Running launch(const Sweep& sweep, const std::vector<SweepRun>& runs, std::size_
     argv.insert(argv.end(), {"--resume", dir.string()});
   } else {
     argv.insert(argv.end(), {sweep.base.string(), "--out", dir.string()});
+    // A case draws its figures but no animation (a minute a case), unless its keys ask for one.
+    if (std::none_of(k.overrides.begin(), k.overrides.end(),
+                     [](const std::string& o) { return o.starts_with("interface_shear.frames="); }))
+      argv.insert(argv.end(), {"--set", "interface_shear.frames=0"});
     for (const auto& o : k.overrides) argv.insert(argv.end(), {"--set", o});
   }
   argv.insert(argv.end(),

@@ -28,6 +28,10 @@ and writes into RUNDIR/figures/ (or --out DIR), printing each image's path on st
                              y0/D50, one panel per snapshot (Figure 3.8)
   strain_maps-LABEL.png      maximum shear strain over the reference configuration, the paper's
                              method beside O'Sullivan et al.'s on one colour scale (Figures 3.6, 3.7)
+  force_chains-LABEL.png     the contacts' normal forces as lines at each snapshot (particles.py)
+  fields-LABEL.png           porosity, rotation and D2min maps at each snapshot (particles.py)
+  shear.mp4                  the animation of the test from frames/ (particles.py; shear.gif
+                             without ffmpeg)
 
 Missing optional inputs are skipped with a note on stderr. A missing series.csv, a malformed
 CSV or JSON file, or a --column that columns.csv does not hold ends with exit status 2 and the
@@ -48,6 +52,7 @@ import sys
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree for the import below
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
+import particles  # noqa: E402
 import strain_map  # noqa: E402  (selects the Agg backend)
 from strain_map import InputError  # noqa: E402
 
@@ -512,6 +517,15 @@ def figure_strain_maps(run, label, panels, out, dpi):
 # ----------------------------------------------------------------------------------------------
 
 
+def snapshot_states(run):
+    """(file stem, label, shear displacement in mm) of each shear snapshot and the final state."""
+    states = [(f"shear-{u:.2f}mm", f"{u:.2f}mm", u) for u in run.snapshots]
+    final = os.path.join(run.dir, "snapshots", "final.csv")
+    if os.path.isfile(final):
+        states.append(("final", "final", float(np.nanmax(run.u))))
+    return [s for s in states if os.path.isfile(os.path.join(run.dir, "snapshots", s[0] + ".csv"))]
+
+
 def make_figures(args):
     """Reads (and checks) every input first, so that bad input writes no figure; then draws."""
     run = Run(args.rundir)
@@ -529,6 +543,19 @@ def make_figures(args):
         yield figure_column_profile(run, args.column, figure("column_profile.png"), args.dpi)
     for label, panels in maps:
         yield figure_strain_maps(run, label, panels, figure(f"strain_maps-{label}.png"), args.dpi)
+    for name, label, u in snapshot_states(run):
+        base = os.path.join(args.rundir, "snapshots", name)
+        if os.path.isfile(base + "-contacts.csv"):
+            yield particles.figure_force_chains(run, label, u, base + ".csv", base + "-contacts.csv",
+                                                figure(f"force_chains-{label}.png"), min(args.dpi, 150))
+        if os.path.isfile(base + "-fields.csv"):
+            yield particles.figure_fields(run, label, base + "-fields.csv", figure(f"fields-{label}.png"),
+                                          min(args.dpi, 150))
+    frames = os.path.join(args.rundir, "frames")
+    if os.path.isfile(os.path.join(frames, "frames.csv")):
+        made = particles.movie(run, frames, folder, note)
+        if made:
+            yield made
 
 
 def main(argv=None):

@@ -85,6 +85,10 @@ scene::InterfaceShearSpec read_interface_shear(const Ctx& c, const toml::table& 
   num(t, "safety", s.safety, zero_to_one);
   num(t, "output_interval", s.output_interval, positive);
   num(t, "checkpoint_minutes", s.checkpoint_minutes, non_negative);
+  if (const auto frames = t.opt("frames", t.integer({0, 100000}))) {
+    if (*frames == 1) t.fail("frames", "must be 0 (no animation) or at least 2 (the start and the end), got 1");
+    s.frames = static_cast<int>(*frames);
+  }
 
   const Table sf = t.table("surface", surface_keys);
   s.surface.kind = sf.opt("kind", sf.choice(surface_kinds)).value_or(s.surface.kind);

@@ -50,7 +50,7 @@ scene::SceneSpec read_generic_scene(const Ctx& c, const toml::table& root);
 // ---- [interface_shear] ----------------------------------------------------------------------
 
 inline constexpr std::array<std::string_view, 1> interface_top_keys{"interface_shear"};
-inline constexpr std::array<std::string_view, 24> interface_keys{"length",
+inline constexpr std::array<std::string_view, 25> interface_keys{"length",
                                                                  "height",
                                                                  "dead_zone",
                                                                  "normal_stress",
@@ -66,6 +66,7 @@ inline constexpr std::array<std::string_view, 24> interface_keys{"length",
                                                                  "safety",
                                                                  "output_interval",
                                                                  "checkpoint_minutes",
+                                                                 "frames",
                                                                  "max_overlap_fraction",
                                                                  "surface",
                                                                  "sample",
