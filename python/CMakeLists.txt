@@ -1,0 +1,36 @@
+# The Python package `interphase` (pybind11): the compiled module _interphase beside the pure
+# Python files, in the build tree's python/interphase/ (importable with PYTHONPATH=build/python)
+# and installed under <prefix>/lib/python3/dist-packages/interphase/. Debian's pybind11 and
+# numpy belong to /usr/bin/python3, so that interpreter is used where it exists (a pyenv or
+# virtual environment's python3 first on the PATH has neither).
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 2.10 CONFIG REQUIRED)
+
+set(_ip_package "${PROJECT_BINARY_DIR}/python/interphase")
+# NO_EXTRAS: no link-time optimisation (minutes of a 2-core build for no measured gain here).
+pybind11_add_module(_interphase MODULE NO_EXTRAS module.cpp)
+set_target_properties(_interphase PROPERTIES CXX_VISIBILITY_PRESET hidden)
+target_link_libraries(_interphase PRIVATE interphase::interphase interphase_project_flags)
+target_include_directories(_interphase PRIVATE "${PROJECT_SOURCE_DIR}/tools/cli")
+set_target_properties(_interphase PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${_ip_package}")
+
+set(_ip_python_files __init__.py __init__.pyi py.typed)
+foreach(f IN LISTS _ip_python_files)
+  configure_file("interphase/${f}" "${_ip_package}/${f}" COPYONLY)
+endforeach()
+
+set(INTERPHASE_PYTHON_INSTALL_DIR "lib/python3/dist-packages/interphase"
+    CACHE STRING "Where `cmake --install` puts the Python package")
+install(TARGETS _interphase LIBRARY DESTINATION "${INTERPHASE_PYTHON_INSTALL_DIR}")
+list(TRANSFORM _ip_python_files PREPEND "interphase/")
+install(FILES ${_ip_python_files} DESTINATION "${INTERPHASE_PYTHON_INSTALL_DIR}")
+
+if(INTERPHASE_BUILD_TESTS)
+  add_test(NAME python COMMAND "${Python_EXECUTABLE}" -m pytest -q -p no:cacheprovider
+                               "${PROJECT_SOURCE_DIR}/tests/python")
+  set_tests_properties(python PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1"
+                                         LABELS "python")
+endif()

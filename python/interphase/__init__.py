@@ -1,0 +1,48 @@
+"""interphase: a 2D DEM engine for the direct interface shear test and its shear bands.
+
+This first part of the Python interface gives the strain module and the orientation theories:
+
+    import interphase
+    field = interphase.strain("run/snapshots/start.csv", "run/snapshots/shear-2.00mm.csv",
+                              spacing="1d50", measure="green", method="nearest")
+    field["gamma_max"]          # a 2D numpy array on the grid, rows of y, x fastest
+    interphase.orient(30.0, 4.9, 44.0)["theta_R"]
+
+Errors in the input raise interphase.InputError (a ValueError) with the message the command
+line gives: the file, line or key, and the reason. See docs/python.md.
+"""
+
+from ._interphase import InputError, InstabilityError, __version__
+from . import _interphase
+
+__all__ = ["InputError", "InstabilityError", "__version__", "orient", "strain"]
+
+
+def orient(phi, psi, beta):
+    """The four classical shear band orientations, degrees from the horizontal.
+
+    phi: the peak friction angle phi_p; psi: the peak dilation angle psi_p; beta: the direction
+    of the major principal strain increment, from the horizontal (all in degrees). Returns a
+    dict with theta_C (Mohr-Coulomb, Eq. 3-5), theta_R (Roscoe, Eqs. 3-6, 3-7), theta_V
+    (Vardoulakis, Eqs. 3-8, 3-9), theta_A (Arthur, Eq. 3-10) and zeta (Eq. 3-9). Raises
+    InputError for angles outside the theories' domain.
+    """
+    return _interphase.orient(float(phi), float(psi), float(beta))
+
+
+def strain(ref, cur, spacing=None, measure="green", method="nearest"):
+    """The strain field from configuration `ref` to `cur` on a grid over `ref`.
+
+    ref, cur: snapshot files (CSV with id,x,y,radius,rotation, or LAMMPS text dumps) or dicts
+    of arrays with id, x, y, radius and, optionally, rotation (rad; zero when absent); SI
+    units. Particles are matched by id. spacing: metres (a number, or a pair dx, dy) or a
+    multiple of D50 as text ("0.5d50"); default one D50. measure: "green" (Green-St. Venant,
+    Eq. 3-1) or "small" (Eq. 3-2). method: "nearest" (the paper's least-d/r rigid-body method,
+    Eqs. 3-3, 3-4) or "osullivan" (O'Sullivan, Bray and Li 2003).
+
+    Returns a dict of 2D arrays (rows of y from the lowest, x fastest): x, y, owner (the owning
+    particle's id, -1 for none), ux, uy, exx, eyy, exy (tensor component), gamma_max, e_vol,
+    and inside (bool; the strains are NaN where it is False), plus measure and method. The
+    arrays are new copies. The GIL is released while the field is computed.
+    """
+    return _interphase.strain(ref, cur, spacing, measure, method)
