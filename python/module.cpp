@@ -1,7 +1,7 @@
 // The Python module's compiled part, interphase._interphase: the library's exceptions as
-// Python ones, the four orientation theories, and the strain and coarse-grained fields of
-// snapshots given as numpy arrays or as files. python/interphase/__init__.py is the package
-// around it (docs/python.md).
+// Python ones, the four orientation theories, the strain of snapshots given as numpy arrays or
+// as files, and runs and band analyses exactly as the command line makes them.
+// python/interphase/__init__.py is the package around it (docs/python.md).
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -9,16 +9,20 @@
 #include <cmath>
 #include <cstdint>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "bands_command.hpp"
 #include "grid_options.hpp"
 #include "interphase/core/analysis/band_orientation.hpp"
 #include "interphase/core/error.hpp"
 #include "interphase/core/io/snapshot_reader.hpp"
 #include "interphase/core/strain/strain.hpp"
 #include "interphase/core/version.hpp"
+#include "run_scene.hpp"
+#include "scene_loader.hpp"
 
 namespace py = pybind11;
 using namespace interphase;
@@ -162,6 +166,33 @@ PYBIND11_MODULE(_interphase, m) {
         return d;
       },
       py::arg("phi"), py::arg("psi"), py::arg("beta"));
+  m.def(
+      "run",
+      [](const std::string& scene, const std::string& out, const std::vector<std::string>& overrides, int threads,
+         bool figures) {
+        cli::RunOptions o;
+        o.out_dir = out;
+        o.threads = threads;
+        o.progress = false;
+        o.figures = figures;
+        o.scene_file = scene;
+        o.overrides = overrides;
+        const scene::SceneSpec spec = cli::load_scene(scene, overrides);
+        py::gil_scoped_release release;
+        return cli::run_scene(spec, o);
+      },
+      py::arg("scene"), py::arg("out"), py::arg("overrides"), py::arg("threads"), py::arg("figures"));
+  m.def(
+      "bands",
+      [](const std::string& run_dir, bool plots) {
+        cli::BandsArgs a;
+        a.run_dir = run_dir;
+        a.no_plots = !plots;
+        std::ostringstream said;
+        py::gil_scoped_release release;
+        return cli::run_bands(a, said);
+      },
+      py::arg("run_dir"), py::arg("plots"));
   m.def("strain", &strain_field, py::arg("ref"), py::arg("cur"), py::arg("spacing") = py::none(),
         py::arg("measure") = "green", py::arg("method") = "nearest");
 }

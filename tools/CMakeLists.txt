@@ -60,4 +60,4 @@ set_target_properties(interphase_exe PROPERTIES
 target_link_libraries(interphase_exe PRIVATE interphase_cli interphase_project_flags)
 
 install(TARGETS interphase_exe RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(FILES plot/interface_shear.py plot/strain_map.py plot/bands.py plot/sweep.py plot/reproduction.py DESTINATION ${CMAKE_INSTALL_DATADIR}/interphase/plot)
+install(FILES plot/interface_shear.py plot/particles.py plot/strain_map.py plot/bands.py plot/sweep.py plot/reproduction.py DESTINATION ${CMAKE_INSTALL_DATADIR}/interphase/plot)

@@ -12,10 +12,63 @@ Errors in the input raise interphase.InputError (a ValueError) with the message 
 line gives: the file, line or key, and the reason. See docs/python.md.
 """
 
+import json
+import os
+
 from ._interphase import InputError, InstabilityError, __version__
 from . import _interphase
 
-__all__ = ["InputError", "InstabilityError", "__version__", "orient", "strain"]
+__all__ = ["InputError", "InstabilityError", "__version__", "bands", "orient", "run", "strain"]
+
+
+def _toml_value(value):
+    """A Python value as the TOML text of a --set override."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (int, float)):
+        return repr(value)
+    if isinstance(value, str):
+        return json.dumps(value)  # a TOML basic string: the same escapes
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    raise InputError(f"overrides: cannot write {value!r} as a TOML value")
+
+
+def _overrides(overrides):
+    if overrides is None:
+        return []
+    if not isinstance(overrides, dict):
+        raise InputError("overrides: expected a dict of scene keys and values, such as {\"time.safety\": 0.1}")
+    return [f"{key}={_toml_value(value)}" for key, value in overrides.items()]
+
+
+def run(scene, out, overrides=None, threads=1, figures=False):
+    """Runs scene file `scene` into directory `out` exactly as `interphase run` does, and returns
+    its summary.json as a dict.
+
+    overrides: {"key.path": value} as `--set key.path=value` (for example
+    {"interface_shear.sample.seed": 2}). threads: OpenMP threads (0: OpenMP's default).
+    figures: draw an interface shear run's figures (off by default here). The GIL is released
+    while the run goes. Raises InputError for a bad scene or override (nothing is written) and
+    InstabilityError for a run that goes unstable (its outputs up to then are kept).
+    """
+    status = _interphase.run(os.fspath(scene), os.fspath(out), _overrides(overrides), int(threads), bool(figures))
+    if status != 0:
+        raise RuntimeError(f"interphase run {os.fspath(scene)}: exit status {status}")
+    with open(os.path.join(os.fspath(out), "summary.json"), encoding="utf-8") as f:
+        return json.load(f)
+
+
+def bands(run_dir, plots=False):
+    """The band analysis of a finished interface shear run, as `interphase bands RUNDIR` makes
+    it (bands.json, orientations, strain grids; figures with plots=True); returns bands.json as
+    a dict. Raises InputError naming the file and the reason for a directory it cannot read.
+    """
+    status = _interphase.bands(os.fspath(run_dir), bool(plots))
+    if status != 0:
+        raise RuntimeError(f"interphase bands {os.fspath(run_dir)}: exit status {status}")
+    with open(os.path.join(os.fspath(run_dir), "bands.json"), encoding="utf-8") as f:
+        return json.load(f)
 
 
 def orient(phi, psi, beta):

@@ -1,5 +1,5 @@
 from os import PathLike
-from typing import Mapping, Sequence, TypedDict, Union
+from typing import Any, Mapping, Optional, Sequence, TypedDict, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -38,3 +38,9 @@ class StrainField(TypedDict):
 
 def strain(ref: Snapshot, cur: Snapshot, spacing: Spacing = None, measure: str = "green",
            method: str = "nearest") -> StrainField: ...
+
+Path = Union[str, PathLike[str]]
+
+def run(scene: Path, out: Path, overrides: Optional[Mapping[str, Any]] = None, threads: int = 1,
+        figures: bool = False) -> dict[str, Any]: ...
+def bands(run_dir: Path, plots: bool = False) -> dict[str, Any]: ...
