@@ -67,11 +67,12 @@ io::SnapshotFile snapshot_of(const py::handle& source, std::string_view what) {
                                       : std::vector<double>(n, 0.0);
   s.vx = s.vy = s.omega = s.fx = s.fy = s.torque = std::vector<double>(n, 0.0);
   for (std::size_t k = 0; k < n; ++k) {
-    f.line.push_back(k);
+    f.line.push_back(k + 1);  // "line" k + 1 of an array source: its k-th element, counted from 1
     if (!(s.radius[k] > 0.0) || !std::isfinite(s.x[k]) || !std::isfinite(s.y[k]) || !std::isfinite(s.rotation[k]))
       throw InputError(std::string(what) + ": particle " + std::to_string(s.id[k]) +
                        " needs a positive radius and finite x, y and rotation");
   }
+  io::detail::check_unique_ids(f);  // a repeated id would match the wrong particle silently
   return f;
 }
 

@@ -70,6 +70,9 @@ def test_bad_input_raises_input_error_with_the_reason(tmp_path):
         interphase.strain({"id": [1], "x": [0.0], "y": [0.0]}, ref)
     with pytest.raises(interphase.InputError, match="measure"):
         interphase.strain(ref, ref, measure="lagrange")
+    twice = dict(ref, id=np.concatenate([[7, 7], ref["id"][2:]]))
+    with pytest.raises(interphase.InputError, match="duplicate id 7"):
+        interphase.strain(twice, ref)
     bad = tmp_path / "bad.csv"
     bad.write_text("id,x,y,radius,rotation\n1,0,0,-1,0\n")
     with pytest.raises(interphase.InputError, match=r"bad.csv:2: column radius"):
