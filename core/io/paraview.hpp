@@ -5,6 +5,8 @@
 // whole run at once as a time series.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -144,15 +146,13 @@ struct ParaviewFrame {
   std::span<const ContactRecord> contacts;
   std::span<const Wall> walls;
   std::optional<std::filesystem::path> grid;  ///< a .vti written elsewhere to list as part 3
-  /// Whether run.pvd lists it: a last frame at the time of the one before (a run's final state,
-  /// which the last snapshot already shows) is written but not listed, as ParaView takes one
-  /// data set a part and time.
-  bool listed = true;
 };
 
 /// DIR/paraview/: each frame's three .vtp files and run.pvd, rewritten atomically after every
 /// frame (parts 0 particles, 1 contacts, 2 walls, 3 the frame's grid), so that a run stopped
-/// at any point leaves a .pvd of the frames it wrote.
+/// at any point leaves a .pvd of the frames it wrote. A frame at the time of the last one listed
+/// (a run's final state, which its last snapshot already shows) is written but not listed, as
+/// ParaView takes one data set a part and time.
 class ParaviewSeries {
  public:
   explicit ParaviewSeries(const std::filesystem::path& run_dir) : dir_(run_dir / "paraview"), pvd_(dir_ / "run.pvd") {}
@@ -163,21 +163,17 @@ class ParaviewSeries {
     write_vtp(file(f.name, "particles"), particles_polydata(*f.now, f.start));
     write_vtp(file(f.name, "contacts"), contacts_polydata(*f.now, f.contacts, contact_points));
     write_vtp(file(f.name, "walls"), walls_polydata(f.walls, wall_points));
-    if (f.listed) list(f.time, f.name, f.grid);
-  }
-
-  /// The time of the last frame listed, if any.
-  [[nodiscard]] std::optional<double> last_time() const {
-    if (pvd_.entries().empty()) return std::nullopt;
-    return pvd_.entries().back().timestep;
+    const auto& listed = pvd_.entries();
+    if (listed.empty() || std::abs(listed.back().timestep - f.time) > 1e-9 * std::max(1.0, std::abs(f.time)))
+      list(f.time, f.name, f.grid);
   }
 
   /// Lists a frame written before (by an earlier session of a resumed run) without writing it.
   void list(double time, const std::string& name, const std::optional<std::filesystem::path>& grid) {
-    pvd_.add(time, file(name, "particles"), 0);
-    pvd_.add(time, file(name, "contacts"), 1);
-    pvd_.add(time, file(name, "walls"), 2);
-    if (grid) pvd_.add(time, *grid, 3);
+    std::vector<PvdSeries::File> files{
+        {file(name, "particles"), 0}, {file(name, "contacts"), 1}, {file(name, "walls"), 2}};
+    if (grid) files.push_back({*grid, 3});
+    pvd_.add(time, files);
   }
 
   [[nodiscard]] const PvdSeries& series() const noexcept { return pvd_; }

@@ -475,20 +475,35 @@ class PvdSeries {
   /// A series written to `pvd` (nothing is written before the first add).
   explicit PvdSeries(std::filesystem::path pvd) : pvd_(std::move(pvd)) {}
 
+  /// A file of one time step and the part it shows.
+  struct File {
+    std::filesystem::path path;
+    int part = 0;
+  };
+
   /// Adds `file`, the path a file was written to (absolute, or relative to the current
-  /// directory as was `pvd`), at `timestep` and `part`, then rewrites the .pvd. The .pvd names it
+  /// directory as was `pvd`), at `timestep` and `part`, then rewrites the .pvd (add(timestep,
+  /// files)).
+  void add(double timestep, const std::filesystem::path& file, int part = 0) {
+    const File one{file, part};
+    add(timestep, std::span<const File>(&one, 1));
+  }
+  /// Adds every one of `files` at `timestep`, then rewrites the .pvd once. The .pvd names each
   /// relative to its own directory (lexically: both paths made absolute, no links resolved), or
   /// absolute where there is no relative path (another root).
-  void add(double timestep, const std::filesystem::path& file, int part = 0) {
+  void add(double timestep, std::span<const File> files) {
     const std::filesystem::path directory = std::filesystem::absolute(pvd_).lexically_normal().parent_path();
-    const std::filesystem::path target = std::filesystem::absolute(file).lexically_normal();
-    std::filesystem::path relative = target.lexically_relative(directory);
-    if (relative.empty()) relative = target;
-    entries_.push_back({timestep, part, relative.generic_string()});
+    const std::size_t before = entries_.size();
+    for (const File& f : files) {
+      const std::filesystem::path target = std::filesystem::absolute(f.path).lexically_normal();
+      std::filesystem::path relative = target.lexically_relative(directory);
+      if (relative.empty()) relative = target;
+      entries_.push_back({timestep, f.part, relative.generic_string()});
+    }
     try {
       write_pvd(pvd_, entries_);
     } catch (...) {
-      entries_.pop_back();  // entries() stays what the .pvd on disk lists
+      entries_.resize(before);  // entries() stays what the .pvd on disk lists
       throw;
     }
   }

@@ -473,9 +473,8 @@ class ShearRun {
     const fields::CoarseFields f = fields::coarse_fields(snap, &contacts, start ? nullptr : &record_.initial, options);
     const fs::path grid = io::fields_beside(file);
     io::write_fields(grid, f);
-    const auto last = paraview_.last_time();
-    paraview_.write({u_mm, name, &snap, start ? nullptr : &record_.initial, contacts, world.walls(),
-                     io::vti_beside(grid), !last || std::abs(*last - u_mm) > 1e-9});
+    paraview_.write(
+        {u_mm, name, &snap, start ? nullptr : &record_.initial, contacts, world.walls(), io::vti_beside(grid)});
   }
 
   /// The animation's frames due by shear displacement `u` (m): frame k of N at k D / (N - 1),

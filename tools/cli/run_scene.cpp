@@ -124,9 +124,7 @@ int run_with(const scene::SceneSpec& spec, const RunOptions& options) {
     if (spec.output.contacts) io::write_contacts_csv(io::contacts_beside(file), contacts);
     if (!spec.output.vtk) return;
     if (!first_frame) first_frame = snap;
-    const auto last = paraview.last_time();
-    paraview.write({world.time(), name, &snap, &*first_frame, contacts, world.walls(), std::nullopt,
-                    !last || *last != world.time()});
+    paraview.write({world.time(), name, &snap, &*first_frame, contacts, world.walls(), std::nullopt});
   };
   write_snapshot("initial");
 
