@@ -28,6 +28,11 @@ option(INTERPHASE_NATIVE "Compile this project's own programs for the build mach
 option(INTERPHASE_WERROR "Treat warnings in this project's own code as errors" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+if(INTERPHASE_BUILD_PYTHON AND NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  # Debian's pybind11 and numpy belong to /usr/bin/python3; a pyenv or virtual environment's
+  # python3 first on the PATH has neither. The Python package and its packaging test use it.
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 # ---------------------------------------------------------------------------

@@ -1,17 +1,13 @@
 # The Python package `interphase` (pybind11): the compiled module _interphase beside the pure
 # Python files, in the build tree's python/interphase/ (importable with PYTHONPATH=build/python)
-# and installed under <prefix>/lib/python3/dist-packages/interphase/. Debian's pybind11 and
-# numpy belong to /usr/bin/python3, so that interpreter is used where it exists (a pyenv or
-# virtual environment's python3 first on the PATH has neither).
-if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
-  set(Python_EXECUTABLE /usr/bin/python3)
-endif()
+# and installed under <prefix>/lib/python3/dist-packages/interphase/, for the interpreter the
+# top-level CMakeLists.txt chooses (Debian's, where it exists).
 set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 2.10 CONFIG REQUIRED)
 
 set(_ip_package "${PROJECT_BINARY_DIR}/python/interphase")
 # NO_EXTRAS: no link-time optimisation (minutes of a 2-core build for no measured gain here).
-pybind11_add_module(_interphase MODULE NO_EXTRAS module.cpp)
+pybind11_add_module(_interphase MODULE NO_EXTRAS module.cpp engine_bindings.cpp)
 set_target_properties(_interphase PROPERTIES CXX_VISIBILITY_PRESET hidden)
 # The command line's library runs scenes and band analyses for interphase.run and .bands, so
 # both give what `interphase run` and `interphase bands` give; linked into a shared module, it

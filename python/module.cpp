@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "bands_command.hpp"
+#include "bindings.hpp"
 #include "grid_options.hpp"
 #include "interphase/core/analysis/band_orientation.hpp"
 #include "interphase/core/error.hpp"
@@ -169,8 +170,9 @@ PYBIND11_MODULE(_interphase, m) {
       py::arg("phi"), py::arg("psi"), py::arg("beta"));
   m.def(
       "run",
-      [](const std::string& scene, const std::string& out, const std::vector<std::string>& overrides, int threads,
+      [](const std::string& scene, const std::string& out, const py::handle& overrides_dict, int threads,
          bool figures) {
+        const std::vector<std::string> overrides = python::overrides_of(overrides_dict);
         cli::RunOptions o;
         o.out_dir = out;
         o.threads = threads;
@@ -194,6 +196,7 @@ PYBIND11_MODULE(_interphase, m) {
         return cli::run_bands(a, said);
       },
       py::arg("run_dir"), py::arg("plots"));
+  python::bind_engine(m);
   m.def("strain", &strain_field, py::arg("ref"), py::arg("cur"), py::arg("spacing") = py::none(),
         py::arg("measure") = "green", py::arg("method") = "nearest");
 }

@@ -1,8 +1,18 @@
 """interphase: a 2D DEM engine for the direct interface shear test and its shear bands.
 
-This first part of the Python interface gives the strain module and the orientation theories:
+Scenes step from Python, with their particle arrays in id order, contacts and walls:
 
     import interphase
+    sim = interphase.Simulation.from_file("tools/scenes/settling.toml", threads=1)
+    sim.run(steps=1000, every=100, callback=lambda s: print(s.time, s.positions[:, 1].min()))
+
+    test = interphase.InterfaceShear.from_file("tools/scenes/simulation-A.toml", out="out/a")
+    test.prepare()
+    test.shear(until_mm=2.0, every_mm=0.5, callback=lambda t: print(t.walls[1].force))
+    test.series["stress_ratio"], test.summary()["first_peak_stress_ratio"]
+
+and the strain module and the orientation theories work on arrays or snapshot files:
+
     field = interphase.strain("run/snapshots/start.csv", "run/snapshots/shear-2.00mm.csv",
                               spacing="1d50", measure="green", method="nearest")
     field["gamma_max"]          # a 2D numpy array on the grid, rows of y, x fastest
@@ -15,31 +25,13 @@ line gives: the file, line or key, and the reason. See docs/python.md.
 import json
 import os
 
-from ._interphase import InputError, InstabilityError, __version__
+from ._interphase import InputError, InstabilityError, InterfaceShear, Simulation, Wall, __version__
 from . import _interphase
 
-__all__ = ["InputError", "InstabilityError", "__version__", "bands", "orient", "run", "strain"]
-
-
-def _toml_value(value):
-    """A Python value as the TOML text of a --set override."""
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, (int, float)):
-        return repr(value)
-    if isinstance(value, str):
-        return json.dumps(value)  # a TOML basic string: the same escapes
-    if isinstance(value, (list, tuple)):
-        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
-    raise InputError(f"overrides: cannot write {value!r} as a TOML value")
-
-
-def _overrides(overrides):
-    if overrides is None:
-        return []
-    if not isinstance(overrides, dict):
-        raise InputError("overrides: expected a dict of scene keys and values, such as {\"time.safety\": 0.1}")
-    return [f"{key}={_toml_value(value)}" for key, value in overrides.items()]
+__all__ = [
+    "InputError", "InstabilityError", "InterfaceShear", "Simulation", "Wall", "__version__", "bands", "orient", "run",
+    "strain",
+]
 
 
 def run(scene, out, overrides=None, threads=1, figures=False):
@@ -52,7 +44,7 @@ def run(scene, out, overrides=None, threads=1, figures=False):
     while the run goes. Raises InputError for a bad scene or override (nothing is written) and
     InstabilityError for a run that goes unstable (its outputs up to then are kept).
     """
-    status = _interphase.run(os.fspath(scene), os.fspath(out), _overrides(overrides), int(threads), bool(figures))
+    status = _interphase.run(os.fspath(scene), os.fspath(out), overrides, int(threads), bool(figures))
     if status != 0:
         raise RuntimeError(f"interphase run {os.fspath(scene)}: exit status {status}")
     with open(os.path.join(os.fspath(out), "summary.json"), encoding="utf-8") as f:

@@ -33,6 +33,10 @@ if(_ip_pkg_install)
   if(TARGET interphase_exe)
     set(_ip_check_exe ON)   # the command line is part of the package: check bin/interphase
   endif()
+  set(_ip_check_python "")
+  if(INTERPHASE_BUILD_PYTHON AND DEFINED Python_EXECUTABLE)
+    set(_ip_check_python "${Python_EXECUTABLE}")  # and the Python package: import it from the prefix
+  endif()
   add_test(NAME packaging_find_package
     COMMAND ${CMAKE_COMMAND}
       -DPKG_MODE=find_package
@@ -41,6 +45,8 @@ if(_ip_pkg_install)
       -DPKG_PREFIX=${CMAKE_CURRENT_BINARY_DIR}/find_package/prefix
       -DPKG_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/find_package
       -DPKG_CHECK_EXE=${_ip_check_exe}
+      -DPKG_PYTHON=${_ip_check_python}
+      -DPKG_SOURCE_DIR=${_ip_repo_root}
       -P ${CMAKE_CURRENT_SOURCE_DIR}/check_packaging.cmake)
   set_tests_properties(packaging_find_package PROPERTIES LABELS packaging TIMEOUT 1200)
 endif()

@@ -110,6 +110,20 @@ if(PKG_MODE STREQUAL "find_package")
     pkg_run("bin/interphase --version" "${_exe}" --version)
     message(STATUS "bin/interphase --version: ${PKG_LAST_OUTPUT}")
   endif()
+  if(NOT "${PKG_PYTHON}" STREQUAL "")
+    # The Python package from the prefix alone: import it and step a scene of the source tree.
+    set(_site "${PKG_PREFIX}/lib/python3/dist-packages")
+    if(NOT EXISTS "${_site}/interphase/__init__.py")
+      pkg_fail("installed package lacks lib/python3/dist-packages/interphase under ${PKG_PREFIX}" "")
+    endif()
+    pkg_run("import interphase from the prefix" "${CMAKE_COMMAND}" -E env "PYTHONPATH=${_site}"
+            PYTHONDONTWRITEBYTECODE=1 "${PKG_PYTHON}" "${PKG_SOURCE_DIR}/tests/packaging/check_python_package.py"
+            "${PKG_SOURCE_DIR}/tools/scenes/settling.toml")
+    if(NOT PKG_LAST_OUTPUT MATCHES "^${PKG_PREFIX}/lib/python3/dist-packages/interphase/__init__.py ")
+      pkg_fail("interphase was imported from elsewhere than ${_site}" "${PKG_LAST_OUTPUT}")
+    endif()
+    message(STATUS "python3 -c 'import interphase': ${PKG_LAST_OUTPUT}")
+  endif()
 
   # 3. Configure the consumer against the prefix, and prove it used the
   # installed config file, not the source or build tree.

@@ -306,7 +306,7 @@ void check_column(const fs::path& columns_file, const std::vector<an::ColumnRow>
             (highest > 0 ? " (columns 1 to " + std::to_string(highest) + ")" : " (the file has no rows)"));
 }
 
-void write_band_study(const fs::path& dir, const an::BandStudy& study, json summary, std::ostream& out) {
+void write_band_study(const fs::path& dir, const an::BandStudy& study, json& summary, std::ostream& out) {
   const an::BandFrame& frame = study.frame;
   const an::SnapshotBands& peak = study.peak();
   const an::SnapshotBands& thick = study.thickness();

@@ -33,9 +33,10 @@ void check_column(const std::filesystem::path& columns_file, const std::vector<a
 
 /// Writes, each file whole or not at all: DIR/strain/{nearest,osullivan}-LABEL.csv (.vti beside
 /// each; "final" for the end of the run), DIR/strain/increment-A-Bmm.csv and .vti, DIR/bands.json,
-/// DIR/orientations.csv, DIR/orientations.md, and `summary` with "shear_band_thickness_d50" set
-/// as DIR/summary.json (its other keys kept, in order); then the study's summary on `out`.
+/// DIR/orientations.csv, DIR/orientations.md, and DIR/summary.json: `summary` with
+/// "shear_band_thickness_d50" set in it (its other keys kept, in order); then the study's
+/// summary on `out`.
 void write_band_study(const std::filesystem::path& dir, const analysis::BandStudy& study,
-                      nlohmann::ordered_json summary, std::ostream& out);
+                      nlohmann::ordered_json& summary, std::ostream& out);
 
 }  // namespace interphase::cli

@@ -220,7 +220,7 @@ int run_bands(const BandsArgs& args, std::ostream& out) {
   options.spacing_d50 = spacing_d50;
   if (chosen) options.thickness_mm = chosen_mm;
   const an::BandStudy study = an::band_study(record, options);
-  write_band_study(dir, study, std::move(run.summary), out);
+  write_band_study(dir, study, run.summary, out);
   if (!args.no_plots) run_plot_script("bands.py", dir, out);
   return 0;
 }

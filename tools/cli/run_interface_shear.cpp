@@ -19,6 +19,7 @@
 
 #include "band_outputs.hpp"
 #include "figures.hpp"
+#include "interface_shear_session.hpp"
 #include "interphase/core/analysis/band_study.hpp"
 #include "interphase/core/analysis/stress_peak.hpp"
 #include "interphase/core/engine/state_archive.hpp"
@@ -204,49 +205,79 @@ class ShearRun {
                                           {"changes", changes}};
   }
 
+  /// The whole run, as `interphase run` makes it: returns the exit status.
   int run() {
-    fs::create_directories(out_ / "snapshots");
-    auto& test = *test_;
-    auto& world = test.world();
-    if (resumed_) relist_paraview_frames();
-    if (!resumed_) {
-      Progress progress(options_.progress, 1);
-      status_.update({"preparing", 0.0, 1e3 * spec_.shear_displacement});
-      try {
-        test.prepare([&](const char* stage, double fraction) {
-          monitor_->check_health(world);
-          progress.report(fraction, [&] { return std::string(stage) + ", step " + std::to_string(world.steps()); });
-        });
-      } catch (const InstabilityError& e) {
-        progress.finish();
-        status_.update({"unstable", 0.0, 1e3 * spec_.shear_displacement});
-        throw unstable(e);
-      }
-      progress.finish();
-      const scene::PreparationReport prep = test.preparation();
-      if (prep.radius_fraction < 1.0)
-        std::cerr << "interphase: WARNING: the grains stopped growing at " << prep.radius_fraction
-                  << " of their size (the wall stress reached expansion_stress_factor times the target); the sample is "
-                     "finer than asked\n";
-      if (!prep.converged)
-        std::cerr << "interphase: warning: consolidation did not settle within " << spec_.max_preparation_steps
-                  << " steps (unbalanced force ratio " << prep.unbalanced_force_ratio << ", limit "
-                  << spec_.unbalanced_force_limit << "); shearing anyway\n";
-      monitor_->reset_record();  // summary.json reports the shear's deepest overlap and stiffest contacts
-      record_.initial = io::snapshot_of(world);
-      record_.steps_before_shear = world.steps();
-      write_state(world, "start", 0.0, record_.initial);
-      write_due_frames(world, 0.0);
-      io::write_file_atomically(out_ / "surface.csv", surface_csv(test.surface()));
-      write_checkpoint(0.0);
-    }
-
+    begin();
+    if (!prepared()) prepare();
     // From here on an interrupt stops at the next row with a checkpoint; during preparation it
     // ends the process at once (preparation is deterministic, so a rerun gives the same sample).
-    const StopRequest interrupt;  // the shear loop stops at the next row and writes a checkpoint
+    const StopRequest interrupt;
+    if (shear([&](const ShearState&) { return interrupt.requested(); })) return 0;
+    std::cerr << "interphase: " << (interrupt.requested() ? "interrupted" : "stopped") << " at "
+              << mm_label(1e3 * test_->shear_displacement()) << " mm of shear; the outputs so far and "
+              << (out_ / checkpoint_name).string() << " are written; finish with: interphase run --resume "
+              << out_.string() << "\n";
+    return interrupt.requested() ? exit_interrupted : 0;
+  }
+
+  /// The run directory, and for a resumed run its ParaView series so far.
+  void begin() {
+    fs::create_directories(out_ / "snapshots");
+    if (resumed_) relist_paraview_frames();
+  }
+
+  /// Whether the sample is prepared (by prepare(), or in the checkpoint resumed from).
+  [[nodiscard]] bool prepared() const noexcept { return resumed_ || prepared_; }
+
+  /// Prepares the sample and writes the start of shearing: its snapshot and frame,
+  /// surface.csv and the first checkpoint.
+  void prepare() {
+    auto& test = *test_;
+    auto& world = test.world();
+    Progress progress(options_.progress, 1);
+    status_.update({"preparing", 0.0, 1e3 * spec_.shear_displacement});
+    try {
+      test.prepare([&](const char* stage, double fraction) {
+        monitor_->check_health(world);
+        progress.report(fraction, [&] { return std::string(stage) + ", step " + std::to_string(world.steps()); });
+      });
+    } catch (const InstabilityError& e) {
+      progress.finish();
+      status_.update({"unstable", 0.0, 1e3 * spec_.shear_displacement});
+      throw unstable(e);
+    }
+    progress.finish();
+    const scene::PreparationReport prep = test.preparation();
+    if (prep.radius_fraction < 1.0)
+      std::cerr << "interphase: WARNING: the grains stopped growing at " << prep.radius_fraction
+                << " of their size (the wall stress reached expansion_stress_factor times the target); the sample is "
+                   "finer than asked\n";
+    if (!prep.converged)
+      std::cerr << "interphase: warning: consolidation did not settle within " << spec_.max_preparation_steps
+                << " steps (unbalanced force ratio " << prep.unbalanced_force_ratio << ", limit "
+                << spec_.unbalanced_force_limit << "); shearing anyway\n";
+    monitor_->reset_record();  // summary.json reports the shear's deepest overlap and stiffest contacts
+    record_.initial = io::snapshot_of(world);
+    record_.steps_before_shear = world.steps();
+    write_state(world, "start", 0.0, record_.initial);
+    write_due_frames(world, 0.0);
+    io::write_file_atomically(out_ / "surface.csv", surface_csv(test.surface()));
+    write_checkpoint(0.0);
+    prepared_ = true;
+  }
+
+  /// Shears the prepared sample on from where it stands. After each row of series.csv,
+  /// `stop_requested(row)`, the stop displacement (options.stop_at) or a shear past it ends the
+  /// call with series.csv, columns.csv and a checkpoint written: it returns false, and a later
+  /// call continues. At the end of the shear the run is finished (final snapshot, summary.json,
+  /// bands, figures) and it returns true.
+  template <class StopRequested>
+  bool shear(StopRequested&& stop_requested) {
+    auto& test = *test_;
+    auto& world = test.world();
     const auto shear_start = clock::now();
     auto last_checkpoint = shear_start;
-    bool stopped = false;
+    bool stopped = false, requested = false;
     Progress progress(options_.progress, 1);
     const double done_before = test.shear_displacement();
     try {
@@ -259,6 +290,7 @@ class ShearRun {
               return "shearing, " + mm_label(1e3 * s.shear_displacement) + " of " +
                      mm_label(1e3 * spec_.shear_displacement) + " mm";
             });
+            requested = stop_requested(s);
           },
           [&](double u) {
             io::Snapshot snap = io::snapshot_of(world);
@@ -271,7 +303,7 @@ class ShearRun {
             const auto now = clock::now();
             const bool due =
                 spec_.checkpoint_minutes > 0.0 && seconds(now - last_checkpoint) >= 60.0 * spec_.checkpoint_minutes;
-            stopped = interrupt.requested() ||
+            stopped = requested ||
                       (options_.stop_at && test.shear_displacement() >= *options_.stop_at - 1e-15 && !test.finished());
             if (due || stopped) {
               write_checkpoint(seconds(now - shear_start));
@@ -289,18 +321,33 @@ class ShearRun {
     }
     progress.finish();
     write_series();
+    record_.shear_seconds += seconds(clock::now() - shear_start);
     if (stopped) {
       status_.update({"stopped", 1e3 * test.shear_displacement(), 1e3 * spec_.shear_displacement});
-      std::cerr << "interphase: " << (interrupt.requested() ? "interrupted" : "stopped") << " at "
-                << mm_label(1e3 * test.shear_displacement()) << " mm of shear; the outputs so far and "
-                << (out_ / checkpoint_name).string() << " are written; finish with: interphase run --resume "
-                << out_.string() << "\n";
-      return interrupt.requested() ? exit_interrupted : 0;
+      return false;
     }
+    finish();
+    return true;
+  }
+
+  [[nodiscard]] InterfaceShearTest<Model, Precision>& test() noexcept { return *test_; }
+  [[nodiscard]] const InterfaceShearTest<Model, Precision>& test() const noexcept { return *test_; }
+  [[nodiscard]] bool finished() const noexcept { return final_.has_value(); }
+  [[nodiscard]] const std::string& series_csv() const noexcept { return record_.series; }
+  /// summary.json: as the finished run wrote it (with its band thickness), or as it stands.
+  [[nodiscard]] std::string summary_text() const { return (finished() ? summary_ : summary()).dump(2) + "\n"; }
+  /// Where a later shear() stops (options.stop_at), m; nullopt: the end.
+  void stop_at(std::optional<double> u) noexcept { options_.stop_at = u; }
+
+ private:
+  /// The end of the shear: the final snapshot and frame, summary.json, the band study, the
+  /// figures; the checkpoint is removed.
+  void finish() {
+    auto& test = *test_;
+    auto& world = test.world();
     final_ = io::snapshot_of(world);
     write_state(world, "final", 1e3 * test.shear_displacement(), *final_);
     write_due_frames(world, spec_.shear_displacement);  // the last frame, if no row reached the end
-    record_.shear_seconds += seconds(clock::now() - shear_start);
     record_.seconds += seconds(clock::now() - session_start_);
     write_summary();
     fs::remove(out_ / checkpoint_name);
@@ -310,10 +357,8 @@ class ShearRun {
     else if (options_.figures && fs::exists(out_ / "figures" / "shear.gif"))
       fs::remove_all(out_ / "frames");
     status_.update({"finished", 1e3 * test.shear_displacement(), 1e3 * spec_.shear_displacement});
-    return 0;
   }
 
- private:
   using clock = std::chrono::steady_clock;
   static double seconds(clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
@@ -567,6 +612,16 @@ class ShearRun {
   }
 
   void write_summary() {
+    if (record_.max_inertial > spec_.quasi_static_limit)
+      std::cerr << "interphase: WARNING: the largest inertial number " << record_.max_inertial
+                << " exceeds quasi_static_limit = " << spec_.quasi_static_limit
+                << ": the test was not quasi-static; lower shear_velocity\n";
+    summary_ = summary();
+    io::write_file_atomically(out_ / "summary.json", summary_.dump(2) + "\n");  // the band study adds its thickness
+  }
+
+  /// summary.json of the run so far.
+  [[nodiscard]] nlohmann::ordered_json summary() const {
     const auto& test = *test_;
     const auto& world = test.world();
     const scene::PreparationReport& prep = test.preparation();
@@ -581,10 +636,6 @@ class ShearRun {
       }
     residual = n_residual > 0 ? residual / static_cast<double>(n_residual) : 0.0;
     residual_interior = n_residual > 0 ? residual_interior / static_cast<double>(n_residual) : 0.0;
-    if (record_.max_inertial > spec_.quasi_static_limit)
-      std::cerr << "interphase: WARNING: the largest inertial number " << record_.max_inertial
-                << " exceeds quasi_static_limit = " << spec_.quasi_static_limit
-                << ": the test was not quasi-static; lower shear_velocity\n";
 
     const scene::Roughness rough = test.surface_roughness();
     const double d50 = spec_.d50();
@@ -651,8 +702,7 @@ class ShearRun {
                         {"kinetic_energy_j", prep.kinetic_energy},
                         {"converged", prep.converged}};
     j["roughness"] = {{"rt_d50", rough.rt / d50}, {"r_max_d50", rough.r_max_l / d50}, {"rn", rough.rn}};
-    io::write_file_atomically(out_ / "summary.json", j.dump(2) + "\n");
-    summary_ = std::move(j);  // the band study adds its thickness
+    return j;
   }
 
   fs::path source_;
@@ -664,6 +714,7 @@ class ShearRun {
   std::optional<InterfaceShearTest<Model, Precision>> test_;
   ShearRecord record_;
   bool resumed_ = false;
+  bool prepared_ = false;
   nlohmann::ordered_json forked_from_;  ///< null unless this run is a fork
   std::optional<scene::RunMonitor<World<Model, Precision>>> monitor_;
   std::vector<std::pair<double, io::Snapshot>> taken_;  ///< (mm, state) of this session's shear snapshots
@@ -792,6 +843,53 @@ int fork_interface_shear(const fs::path& dir, const std::vector<std::string>& ch
     fs::remove_all(to);  // a refused fork leaves nothing behind
     throw;
   }
+}
+
+namespace {
+
+template <class Model, class Precision>
+class ShearSession final : public InterfaceShearSession {
+ public:
+  ShearSession(const fs::path& source, const InterfaceShearSpec& spec, const RunOptions& options)
+      : run_(source, spec, options), world_(run_.test().world()) {
+    run_.begin();
+  }
+
+  void prepare() override {
+    if (run_.prepared()) throw InputError("interface shear: the sample is prepared already");
+    run_.prepare();
+  }
+  [[nodiscard]] bool prepared() const noexcept override { return run_.prepared(); }
+  bool shear(std::optional<double> until, const std::function<bool(const ShearState&)>& on_row) override {
+    if (!run_.prepared()) throw InputError("interface shear: prepare() the sample before shearing it");
+    if (run_.finished()) throw InputError("interface shear: the shear is finished");
+    run_.stop_at(until);
+    return run_.shear(on_row);
+  }
+  [[nodiscard]] double shear_displacement() const override { return run_.test().shear_displacement(); }
+  [[nodiscard]] bool finished() const noexcept override { return run_.finished(); }
+  [[nodiscard]] const std::string& series_csv() const noexcept override { return run_.series_csv(); }
+  [[nodiscard]] std::string summary_json() const override { return run_.summary_text(); }
+  [[nodiscard]] AnyWorld& world() noexcept override { return world_; }
+
+ private:
+  ShearRun<Model, Precision> run_;
+  AnyWorldOf<World<Model, Precision>> world_;
+};
+
+}  // namespace
+
+std::unique_ptr<InterfaceShearSession> open_interface_shear(const scene::SceneSpec& spec, const RunOptions& options) {
+  if (options.threads > 0) omp_set_num_threads(options.threads);
+  const InterfaceShearSpec& s = *spec.interface_shear;
+  RunOptions o = options;
+  if (o.scene_file.empty()) o.scene_file = spec.source;
+  auto pick = [&]<class Model>() -> std::unique_ptr<InterfaceShearSession> {
+    if (s.precision == InterfaceShearSpec::Precision::mixed)
+      return std::make_unique<ShearSession<Model, MixedPrecision>>(spec.source, s, o);
+    return std::make_unique<ShearSession<Model, DoublePrecision>>(spec.source, s, o);
+  };
+  return s.rolling ? pick.template operator()<FullModel>() : pick.template operator()<NoRollingModel>();
 }
 
 }  // namespace interphase::cli

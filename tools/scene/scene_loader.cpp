@@ -44,6 +44,14 @@ scene::SceneSpec load_scene(const std::filesystem::path& file, const std::vector
   return build(c, root);
 }
 
+scene::SceneSpec load_scene_text(std::string_view text, const std::filesystem::path& base_dir,
+                                 const std::vector<std::string>& overrides) {
+  const Ctx c{base_dir / scene_text_name, scene_text_name};
+  toml::table root = parse_text(c, text);
+  for (const auto& o : overrides) apply_override(root, o);
+  return build(c, root);
+}
+
 namespace {
 std::vector<std::string_view> list(Keys keys) { return {keys.begin(), keys.end()}; }
 

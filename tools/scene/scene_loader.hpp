@@ -25,6 +25,14 @@ namespace interphase::cli {
 ///   `--set <KEY>: <reason>`                         for a malformed override
 scene::SceneSpec load_scene(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
 
+/// The name messages give a scene read from text: `<string>:14: particles[3].radius: ...`.
+inline constexpr const char* scene_text_name = "<string>";
+
+/// load_scene for a scene held as text, its relative paths ([particles_file], a measured
+/// surface's profile) taken from `base_dir`.
+scene::SceneSpec load_scene_text(std::string_view text, const std::filesystem::path& base_dir,
+                                 const std::vector<std::string>& overrides = {});
+
 /// The loader's own lists of the keys each table accepts (for the key reference,
 /// scene_reference.hpp, and its test), by the table's dotted path: "" for the top level (its
 /// tables), "model", "materials" for each [[materials]] entry, "interface_shear.surface", ...

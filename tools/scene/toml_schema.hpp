@@ -451,18 +451,24 @@ inline std::string toml_basic_string(std::string_view s) {
   return out + "\"";
 }
 
+/// Parses TOML text read from `c`; a syntax error is an InputError naming c's file, the line
+/// and the column.
+inline toml::table parse_text(const Ctx& c, std::string_view text) {
+  try {
+    return toml::parse(text, std::string_view(c.file));
+  } catch (const toml::parse_error& e) {
+    throw InputError(c.file + ":" + std::to_string(e.source().begin.line) + ":" +
+                     std::to_string(e.source().begin.column) + ": TOML syntax error: " + std::string(e.description()));
+  }
+}
+
 /// Reads and parses a TOML file; an unreadable file or a syntax error is an InputError naming
 /// it (`what`: "scene file", "sweep file"), the line and the column.
 inline toml::table parse_file(const Ctx& c, std::string_view what) {
   std::string why;
   const auto text = read_text(c.path, why);
   if (!text) throw InputError(c.file + ": cannot read the " + std::string(what) + ": " + why);
-  try {
-    return toml::parse(*text, std::string_view(c.file));
-  } catch (const toml::parse_error& e) {
-    throw InputError(c.file + ":" + std::to_string(e.source().begin.line) + ":" +
-                     std::to_string(e.source().begin.column) + ": TOML syntax error: " + std::string(e.description()));
-  }
+  return parse_text(c, *text);
 }
 
 }  // namespace interphase::cli::schema

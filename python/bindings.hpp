@@ -1,0 +1,19 @@
+// What the compiled module's two source files share: the engine's classes (Simulation,
+// InterfaceShear, Wall) are bound in engine_bindings.cpp, the analyses in module.cpp.
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+#include <string>
+#include <vector>
+
+namespace interphase::python {
+
+/// A dict {"key.path": value} as `--set key.path=VALUE` overrides, each value written as TOML
+/// (bool, int, float, str, or a list of them); None gives none. InputError otherwise.
+std::vector<std::string> overrides_of(const pybind11::handle& overrides);
+
+/// Simulation, InterfaceShear and Wall.
+void bind_engine(pybind11::module_& m);
+
+}  // namespace interphase::python
