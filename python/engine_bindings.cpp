@@ -355,8 +355,14 @@ py::object open_shear(const py::object& path_like, const py::handle& overrides, 
   const std::string out =
       temporary ? py::module_::import("tempfile").attr("mkdtemp")("prefix"_a = "interphase-shear-").cast<std::string>()
                 : py::str(os.attr("fspath")(out_like)).cast<std::string>();
-  py::object test =
-      py::cast(std::make_shared<PyInterfaceShear>(spec, shear_options(path, sets, out, threads, figures, progress)));
+  py::object test;
+  try {
+    test =
+        py::cast(std::make_shared<PyInterfaceShear>(spec, shear_options(path, sets, out, threads, figures, progress)));
+  } catch (...) {
+    if (temporary) py::module_::import("shutil").attr("rmtree")(out, true);
+    throw;
+  }
   if (temporary)
     py::module_::import("weakref").attr("finalize")(test, py::module_::import("shutil").attr("rmtree"), out, true);
   return test;

@@ -24,9 +24,10 @@ class Simulation {
   /// Steps `steps` steps, checking the state at every hundredth step of the world's count
   /// (InstabilityError, with the time step and its margin, for a state gone wrong).
   virtual void advance(std::int64_t steps) = 0;
-  /// The energy audit starts again from the state as it is: after the state was set from
-  /// outside (velocities, positions), which gives or takes energy the audit cannot know of.
-  virtual void restart_audit() = 0;
+  /// The energy audit starts again, at the next step, from the state as it is then: after the
+  /// state was set from outside (velocities, positions), which gives or takes energy the audit
+  /// cannot know of.
+  virtual void restart_audit() noexcept = 0;
   [[nodiscard]] virtual AnyWorld& world() noexcept = 0;
   /// The steps of the scene's [time] table (time.steps, or time.duration over dt).
   [[nodiscard]] virtual std::int64_t scene_steps() const noexcept = 0;
@@ -52,12 +53,13 @@ class SimulationOf final : public Simulation {
             Monitor::check_initial_state(world_, initial.max_overlap_fraction, initial.overlaps, spec.source.string()))
       std::cerr << "interphase: warning: " << *warning << "\n";
     view_.emplace(world_);
-    restart_audit();
+    start_audit();
   }
 
   void advance(std::int64_t steps) override {
     constexpr std::int64_t health_every = 100, monitor_every = 500;
     const std::int64_t end = world_.steps() + steps;
+    if (audit_stale_) start_audit();
     try {
       while (world_.steps() < end) {
         const std::int64_t next = std::min(end, (world_.steps() / health_every + 1) * health_every);
@@ -80,11 +82,7 @@ class SimulationOf final : public Simulation {
     }
   }
 
-  void restart_audit() override {
-    monitor_.emplace(world_, scene::MonitorSettings{0.5, safety_, 1.5, true});
-    monitor_->keep_as_last_good(world_);
-    monitor_->observe_stiffness(world_);
-  }
+  void restart_audit() noexcept override { audit_stale_ = true; }
 
   [[nodiscard]] AnyWorld& world() noexcept override { return *view_; }
   [[nodiscard]] std::int64_t scene_steps() const noexcept override { return scene_steps_; }
@@ -92,12 +90,21 @@ class SimulationOf final : public Simulation {
 
  private:
   using Monitor = scene::RunMonitor<World<Model>>;
+
+  void start_audit() {
+    monitor_.emplace(world_, scene::MonitorSettings{0.5, safety_, 1.5, true});
+    monitor_->keep_as_last_good(world_);
+    monitor_->observe_stiffness(world_);
+    audit_stale_ = false;
+  }
+
   World<Model> world_;
   TimeStepPlan plan_;
   double safety_;
   std::int64_t scene_steps_ = 0;
   std::optional<AnyWorldOf<World<Model>>> view_;  ///< on world_, once it is initialised
   std::optional<Monitor> monitor_;
+  bool audit_stale_ = false;
 };
 
 /// The simulation of a generic scene (not an interface shear test), for its model bundle.

@@ -95,22 +95,31 @@ class AnyWorldOf final : public AnyWorld {
   void read(ParticleQuantity q, double* out) const override {
     const auto& p = w_.particles();
     const std::size_t n = size();
-    const auto gather = [&]<class F>(F, std::size_t stride, std::size_t offset) {
+    const auto gather = [&]<class F>(F) {
       const auto* v = p.template data<F>();
-      for (std::size_t r = 0; r < n; ++r) out[r * stride + offset] = v[index(r)];
+      for (std::size_t r = 0; r < n; ++r) out[r] = v[index(r)];
+    };
+    // Both components from one look-up of the row's index: the gather is random access.
+    const auto gather_pair = [&]<class F, class G>(F, G) {
+      const auto *a = p.template data<F>(), *b = p.template data<G>();
+      for (std::size_t r = 0; r < n; ++r) {
+        const std::size_t k = index(r);
+        out[2 * r] = a[k];
+        out[2 * r + 1] = b[k];
+      }
     };
     switch (q) {
       case ParticleQuantity::position:
-        gather(field::X{}, 2, 0), gather(field::Y{}, 2, 1);
+        gather_pair(field::X{}, field::Y{});
         return;
       case ParticleQuantity::velocity:
-        gather(field::VX{}, 2, 0), gather(field::VY{}, 2, 1);
+        gather_pair(field::VX{}, field::VY{});
         return;
       case ParticleQuantity::force:
-        gather(field::FX{}, 2, 0), gather(field::FY{}, 2, 1);
+        gather_pair(field::FX{}, field::FY{});
         return;
       case ParticleQuantity::radius:
-        gather(field::Radius{}, 1, 0);
+        gather(field::Radius{});
         return;
       case ParticleQuantity::mass: {
         const auto masses = w_.particle_masses();
@@ -121,9 +130,9 @@ class AnyWorldOf final : public AnyWorld {
       case ParticleQuantity::rotation:
       case ParticleQuantity::torque:
         if constexpr (Store::template has<field::Rotation>) {
-          if (q == ParticleQuantity::omega) gather(field::Omega{}, 1, 0);
-          if (q == ParticleQuantity::rotation) gather(field::Rotation{}, 1, 0);
-          if (q == ParticleQuantity::torque) gather(field::Torque{}, 1, 0);
+          if (q == ParticleQuantity::omega) gather(field::Omega{});
+          if (q == ParticleQuantity::rotation) gather(field::Rotation{});
+          if (q == ParticleQuantity::torque) gather(field::Torque{});
         } else {
           std::fill(out, out + n, 0.0);
         }
