@@ -512,7 +512,8 @@ void bind_engine(py::module_& m) {
            py::arg("callback") = py::none(),
            "Shears on to until_mm of shear displacement (None: the scene's end), stopping at the first row of the "
            "series at or beyond it, and calls callback(test) at the first row past each multiple of every_mm (every "
-           "row without it); a callback returning False stops there. Returns True once the shear is finished (the "
+           "row without it); a callback returning False stops there, short of the end. Returns True once the shear is "
+           "finished (the "
            "run's summary.json, bands and figures are then written). Ctrl-C stops at the next row with "
            "KeyboardInterrupt; a stop short of the end leaves a checkpoint that `interphase run --resume OUT` "
            "finishes.")

@@ -102,6 +102,12 @@ def test_calls_out_of_order_and_bad_scenes_are_refused(tmp_path):
         test.shear(until_mm=0.01)
     with pytest.raises(interphase.InputError, match="every_mm"):
         test.shear(every_mm=0.0)
+    at = test.shear_displacement_mm
+    assert test.shear(callback=lambda t: False) is False  # False stops at the next row
+    assert at < test.shear_displacement_mm < at + 0.03
+    # At the last row a stop is too late: the run finishes.
+    assert test.shear(callback=lambda t: t.shear_displacement_mm < 0.2 - 1e-9) is True and test.finished
+    assert test.summary()["shear_displacement_at_peak_mm"] > 0.0
     del test
     gc.collect()
     assert not os.path.exists(out)  # the temporary run directory goes with its test

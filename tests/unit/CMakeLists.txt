@@ -24,6 +24,7 @@ set(test_unit_sources
     kernels/test_mindlin_tangential.cpp
     kernels/test_pair_kernel.cpp
     kernels/test_viscous_damping.cpp
+    engine/test_any_world.cpp
     engine/test_checkpoint.cpp
     engine/test_conservation.cpp
     engine/test_diagnostics.cpp

@@ -24,7 +24,8 @@ class InterfaceShearSession {
   virtual void prepare() = 0;
   [[nodiscard]] virtual bool prepared() const noexcept = 0;
   /// Shears on to `until` m of shear (nullopt: the scene's end), calling on_row(row) after
-  /// each row of series.csv; on_row returning true stops there. A stop short of the end
+  /// each row of series.csv; on_row returning true stops there (at the last row it is too late:
+  /// the run finishes). A stop short of the end
   /// writes series.csv, columns.csv and a checkpoint (`interphase run --resume` finishes it)
   /// and returns false; the end finishes the run as `interphase run` does (final snapshot,
   /// summary.json, bands, figures) and returns true. InputError before prepare() or after the

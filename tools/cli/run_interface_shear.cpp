@@ -266,10 +266,10 @@ class ShearRun {
     prepared_ = true;
   }
 
-  /// Shears the prepared sample on from where it stands. After each row of series.csv,
-  /// `stop_requested(row)`, the stop displacement (options.stop_at) or a shear past it ends the
-  /// call with series.csv, columns.csv and a checkpoint written: it returns false, and a later
-  /// call continues. At the end of the shear the run is finished (final snapshot, summary.json,
+  /// Shears the prepared sample on from where it stands. After each row of series.csv short of
+  /// the end, `stop_requested(row)`, the stop displacement (options.stop_at) or a shear past it
+  /// ends the call with series.csv, columns.csv and a checkpoint written: it returns false, and
+  /// a later call continues. At the end of the shear the run is finished (final snapshot, summary.json,
   /// bands, figures) and it returns true.
   template <class StopRequested>
   bool shear(StopRequested&& stop_requested) {
@@ -303,8 +303,9 @@ class ShearRun {
             const auto now = clock::now();
             const bool due =
                 spec_.checkpoint_minutes > 0.0 && seconds(now - last_checkpoint) >= 60.0 * spec_.checkpoint_minutes;
-            stopped = requested ||
-                      (options_.stop_at && test.shear_displacement() >= *options_.stop_at - 1e-15 && !test.finished());
+            // A request at the last row is too late to stop: the run finishes.
+            stopped = !test.finished() &&
+                      (requested || (options_.stop_at && test.shear_displacement() >= *options_.stop_at - 1e-15));
             if (due || stopped) {
               write_checkpoint(seconds(now - shear_start));
               write_series();  // the rows so far, to look at while the run goes on
