@@ -7,11 +7,18 @@
 #include <string>
 #include <vector>
 
+#include "run_scene.hpp"
+
 namespace interphase::python {
 
 /// A dict {"key.path": value} as `--set key.path=VALUE` overrides, each value written as TOML
 /// (bool, int, float, str, or a list of them); None gives none. InputError otherwise.
 std::vector<std::string> overrides_of(const pybind11::handle& overrides);
+
+/// The command line's run options for scene file `scene` (as named, with its `--set`
+/// overrides) written into `out`.
+cli::RunOptions run_options(const std::string& scene, const std::vector<std::string>& overrides, const std::string& out,
+                            int threads, bool figures, bool progress);
 
 /// Simulation, InterfaceShear and Wall.
 void bind_engine(pybind11::module_& m);

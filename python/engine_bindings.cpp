@@ -4,7 +4,6 @@
 // under the caller when the engine rebuilds its lists; the GIL is released while the engine
 // steps, and SIGINT stops a run between steps with KeyboardInterrupt.
 #include <omp.h>
-#include <pybind11/functional.h>
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
@@ -31,9 +30,13 @@ using namespace pybind11::literals;
 
 namespace {
 
+/// A Python value as the TOML text of a --set override; numbers of any kind (numpy's too) by
+/// the numbers module's classes.
 std::string toml_value(const py::handle& v) {
+  const py::module_ numbers = py::module_::import("numbers");
   if (py::isinstance<py::bool_>(v)) return v.cast<bool>() ? "true" : "false";
-  if (py::isinstance<py::int_>(v) || py::isinstance<py::float_>(v)) return py::repr(v).cast<std::string>();
+  if (py::isinstance(v, numbers.attr("Integral"))) return py::str(py::int_(py::reinterpret_borrow<py::object>(v)));
+  if (py::isinstance(v, numbers.attr("Real"))) return py::repr(py::float_(py::reinterpret_borrow<py::object>(v)));
   if (py::isinstance<py::str>(v))
     return py::module_::import("json").attr("dumps")(v).cast<std::string>();  // a TOML basic string: the same escapes
   if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v)) {
@@ -45,10 +48,19 @@ std::string toml_value(const py::handle& v) {
 }
 
 /// What the particle accessors read a World through, and what to do after one is set.
+///
+/// The engine steps without the GIL, so another Python thread could reach the state while it
+/// changes. Every access goes through world(), which refuses while a step is under way: the
+/// flag is set and cleared with the GIL held, and an access holds the GIL throughout, so it
+/// comes wholly before or wholly after the engine's work.
 class Particles {
  public:
   virtual ~Particles() = default;
-  [[nodiscard]] virtual AnyWorld& world() = 0;
+  /// The world, when no step is under way (RuntimeError otherwise).
+  [[nodiscard]] AnyWorld& world() {
+    check_idle();
+    return engine_world();
+  }
   /// The state was set from outside.
   virtual void state_set() {}
   /// Before the engine runs: the OpenMP thread count this object was opened with.
@@ -56,8 +68,41 @@ class Particles {
     if (threads_ > 0) omp_set_num_threads(threads_);
   }
 
+  /// Marks the engine's work while it lives (made and destroyed with the GIL held); pause()
+  /// lifts the mark while the work calls back into Python, which may then read the state.
+  class Stepping {
+   public:
+    explicit Stepping(Particles& p) : p_(p) {
+      p_.check_idle();
+      p_.stepping_ = true;
+    }
+    Stepping(const Stepping&) = delete;
+    Stepping& operator=(const Stepping&) = delete;
+    ~Stepping() { p_.stepping_ = false; }
+    /// While the returned guard lives, the state is open to Python again.
+    [[nodiscard]] auto pause() {
+      struct Paused {
+        Particles& p;
+        ~Paused() { p.stepping_ = true; }
+      };
+      p_.stepping_ = false;
+      return Paused{p_};
+    }
+
+   private:
+    Particles& p_;
+  };
+
  protected:
+  [[nodiscard]] virtual AnyWorld& engine_world() = 0;
+  void check_idle() const {
+    if (stepping_)
+      throw std::runtime_error("interphase: the engine is stepping this object in another thread; wait for it");
+  }
   int threads_ = 0;
+
+ private:
+  bool stepping_ = false;
 };
 
 class PySimulation final : public Particles {
@@ -67,9 +112,11 @@ class PySimulation final : public Particles {
     use_threads();
     sim_ = open_simulation(spec);
   }
-  [[nodiscard]] AnyWorld& world() override { return sim_->world(); }
   void state_set() override { sim_->restart_audit(); }
   [[nodiscard]] Simulation& sim() noexcept { return *sim_; }
+
+ protected:
+  [[nodiscard]] AnyWorld& engine_world() override { return sim_->world(); }
 
  private:
   std::unique_ptr<Simulation> sim_;
@@ -81,9 +128,17 @@ class PyInterfaceShear final : public Particles {
     threads_ = options.threads;
     session_ = cli::open_interface_shear(spec, options);
   }
-  [[nodiscard]] AnyWorld& world() override { return session_->world(); }
-  [[nodiscard]] cli::InterfaceShearSession& session() noexcept { return *session_; }
+  /// The session, when no step is under way (RuntimeError otherwise).
+  [[nodiscard]] cli::InterfaceShearSession& session() {
+    check_idle();
+    return *session_;
+  }
+  /// The session for the engine's work (under a Stepping guard).
+  [[nodiscard]] cli::InterfaceShearSession& engine_session() noexcept { return *session_; }
   [[nodiscard]] const std::string& out() const noexcept { return out_; }
+
+ protected:
+  [[nodiscard]] AnyWorld& engine_world() override { return session_->world(); }
 
  private:
   std::string out_;
@@ -107,11 +162,7 @@ py::array_t<double> read(Particles& p, ParticleQuantity q) {
   AnyWorld& w = p.world();
   const auto n = static_cast<py::ssize_t>(w.size());
   py::array_t<double> a = components(q) == 2 ? py::array_t<double>({n, py::ssize_t{2}}) : py::array_t<double>(n);
-  double* out = a.mutable_data();
-  {
-    py::gil_scoped_release release;
-    w.read(q, out);
-  }
+  w.read(q, a.mutable_data());  // with the GIL held: no step can start meanwhile
   return a;
 }
 
@@ -286,6 +337,7 @@ std::int64_t run_simulation(const std::shared_ptr<PySimulation>& self, std::opti
     std::int64_t next = std::min(total, done + signal_every);
     if (every > 0) next = std::min(next, (done / every + 1) * every);
     {
+      const Particles::Stepping stepping(*self);
       py::gil_scoped_release release;
       sim.advance(next - done);
     }
@@ -329,18 +381,6 @@ py::dict series_of(const std::string& csv) {
   return d;
 }
 
-cli::RunOptions shear_options(const std::string& path, const std::vector<std::string>& overrides,
-                              const std::string& out, int threads, bool figures, bool progress) {
-  cli::RunOptions o;
-  o.out_dir = out;
-  o.threads = threads;
-  o.progress = progress;
-  o.figures = figures;
-  o.scene_file = path;
-  o.overrides = overrides;
-  return o;
-}
-
 /// The test as a Python object: a temporary run directory is tied to that object's life.
 py::object open_shear(const py::object& path_like, const py::handle& overrides, const py::object& out_like, int threads,
                       bool figures, bool progress) {
@@ -357,8 +397,7 @@ py::object open_shear(const py::object& path_like, const py::handle& overrides, 
                 : py::str(os.attr("fspath")(out_like)).cast<std::string>();
   py::object test;
   try {
-    test =
-        py::cast(std::make_shared<PyInterfaceShear>(spec, shear_options(path, sets, out, threads, figures, progress)));
+    test = py::cast(std::make_shared<PyInterfaceShear>(spec, run_options(path, sets, out, threads, figures, progress)));
   } catch (...) {
     if (temporary) py::module_::import("shutil").attr("rmtree")(out, true);
     throw;
@@ -377,8 +416,10 @@ bool shear_test(const std::shared_ptr<PyInterfaceShear>& self, std::optional<dou
   double next_call =
       every_mm ? (std::floor(1e3 * self->session().shear_displacement() / *every_mm) + 1) * *every_mm : 0.0;
   std::exception_ptr pending;  // a Python error met inside the shear, raised once it has stopped
+  std::optional<Particles::Stepping> stepping;
   const auto on_row = [&](const scene::ShearState& s) {
     py::gil_scoped_acquire gil;
+    const auto paused = stepping->pause();
     try {
       if (PyErr_CheckSignals() != 0) throw py::error_already_set();
       if (callback.is_none()) return false;
@@ -396,8 +437,9 @@ bool shear_test(const std::shared_ptr<PyInterfaceShear>& self, std::optional<dou
   self->use_threads();
   bool finished = false;
   {
+    stepping.emplace(*self);  // lifted while on_row calls back into Python
     py::gil_scoped_release release;
-    finished = self->session().shear(until_mm ? std::optional<double>(1e-3 * *until_mm) : std::nullopt, on_row);
+    finished = self->engine_session().shear(until_mm ? std::optional<double>(1e-3 * *until_mm) : std::nullopt, on_row);
   }
   if (pending) std::rethrow_exception(pending);
   return finished;
@@ -413,6 +455,18 @@ std::vector<std::string> overrides_of(const py::handle& overrides) {
   for (const auto& [key, value] : overrides.cast<py::dict>())
     out.push_back(py::str(key).cast<std::string>() + "=" + toml_value(value));
   return out;
+}
+
+cli::RunOptions run_options(const std::string& scene, const std::vector<std::string>& overrides, const std::string& out,
+                            int threads, bool figures, bool progress) {
+  cli::RunOptions o;
+  o.out_dir = out;
+  o.threads = threads;
+  o.progress = progress;
+  o.figures = figures;
+  o.scene_file = scene;
+  o.overrides = overrides;
+  return o;
 }
 
 void bind_engine(py::module_& m) {
@@ -503,8 +557,9 @@ void bind_engine(py::module_& m) {
           "prepare",
           [](const std::shared_ptr<PyInterfaceShear>& self) {
             self->use_threads();
+            const Particles::Stepping stepping(*self);
             py::gil_scoped_release release;
-            self->session().prepare();
+            self->engine_session().prepare();
           },
           "Prepares the sample (radius expansion and consolidation under the normal stress) and writes the start of "
           "shearing. The GIL is released; Ctrl-C during preparation is seen once it ends.")

@@ -173,13 +173,7 @@ PYBIND11_MODULE(_interphase, m) {
       [](const std::string& scene, const std::string& out, const py::handle& overrides_dict, int threads,
          bool figures) {
         const std::vector<std::string> overrides = python::overrides_of(overrides_dict);
-        cli::RunOptions o;
-        o.out_dir = out;
-        o.threads = threads;
-        o.progress = false;
-        o.figures = figures;
-        o.scene_file = scene;
-        o.overrides = overrides;
+        const cli::RunOptions o = python::run_options(scene, overrides, out, threads, figures, false);
         const scene::SceneSpec spec = cli::load_scene(scene, overrides);
         py::gil_scoped_release release;
         return cli::run_scene(spec, o);

@@ -207,6 +207,21 @@ def test_ctrl_c_stops_a_run_between_steps():
     assert sim.steps_done == stopped + 10 and np.isfinite(sim.positions).all()
 
 
+def test_while_one_thread_steps_a_simulation_the_others_are_refused():
+    sim = interphase.Simulation.from_file(SETTLING, threads=1)
+    worker = threading.Thread(target=lambda: sim.run(steps=40_000))
+    worker.start()
+    refused = None
+    while worker.is_alive() and refused is None:
+        try:
+            sim.positions
+        except RuntimeError as e:
+            refused = str(e)
+    worker.join()
+    assert refused is not None and "stepping" in refused
+    assert sim.steps_done == 40_000 and np.isfinite(sim.positions).all()
+
+
 def test_bad_scenes_raise_input_error_naming_the_key():
     text = SAND + FRICTION + particle(1, 0.0, 0.0, 1e-3) + "[time]\nsteps = 1\nstesp = 10\n"
     line = text.splitlines().index("stesp = 10") + 1
@@ -214,6 +229,11 @@ def test_bad_scenes_raise_input_error_naming_the_key():
         interphase.Simulation.from_string(text)
     with pytest.raises(interphase.InputError, match=r"time\.saftey: unknown key"):
         interphase.Simulation.from_file(SETTLING, overrides={"time.saftey": 0.1})
+    # numpy's numbers are numbers, and a value TOML cannot hold is refused.
+    assert interphase.Simulation.from_file(SETTLING, overrides={"neighbours.reorder_every": np.int64(3),
+                                                                "time.safety": np.float64(0.1)}).dt > 0
+    with pytest.raises(interphase.InputError, match="cannot write"):
+        interphase.Simulation.from_file(SETTLING, overrides={"time.safety": object()})
     with pytest.raises(interphase.InputError, match="interface_shear"):
         interphase.Simulation.from_file(os.path.join(SOURCE, "tests", "cli", "tiny-shear.toml"))
 
