@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
 #include <limits>
 #include <string>
 #include <string_view>
@@ -16,6 +15,7 @@
 #include <interphase/core/strain/strain.hpp>
 
 #include "assemblies.hpp"
+#include "vtk_appended.hpp"
 
 using namespace interphase;
 using namespace interphase::strain;
@@ -24,54 +24,6 @@ using Catch::Matchers::Contains;
 
 // Named, not anonymous: the files of io/ compile as one translation unit.
 namespace grid_vti_reading {
-
-/// The value of attribute `name` in the first element of `xml`.
-[[nodiscard]] std::string attribute_of(std::string_view xml, std::string_view name) {
-  const std::string key = " " + std::string(name) + "=\"";
-  const auto at = xml.find(key);
-  REQUIRE(at < xml.find('>'));
-  const auto begin = at + key.size();
-  return std::string(xml.substr(begin, xml.find('"', begin) - begin));
-}
-
-/// A .vti as written: its XML (up to <AppendedData) and the raw block after the `_`.
-struct BinaryVti {
-  std::string bytes;
-  std::string_view xml, block;
-  explicit BinaryVti(std::string text) : bytes(std::move(text)) {
-    const std::string_view all(bytes);
-    const auto appended = all.find("<AppendedData encoding=\"raw\">");
-    REQUIRE(appended != std::string_view::npos);
-    xml = all.substr(0, appended);
-    block = all.substr(all.find('_', appended) + 1);
-  }
-  /// The DataArray element named `name`.
-  [[nodiscard]] std::string_view array(std::string_view name) const {
-    const auto at = xml.find("Name=\"" + std::string(name) + '"');
-    REQUIRE(at != std::string_view::npos);
-    const auto begin = xml.rfind("<DataArray", at);
-    return xml.substr(begin, xml.find("/>", at) + 2 - begin);
-  }
-  /// The byte count before the values of array `name`, read with memcpy (the block is unaligned).
-  [[nodiscard]] std::uint64_t byte_count(std::string_view name) const {
-    const std::size_t offset = std::stoull(attribute_of(array(name), "offset"));
-    REQUIRE(offset + sizeof(std::uint64_t) <= block.size());
-    std::uint64_t count = 0;
-    std::memcpy(&count, block.data() + offset, sizeof count);
-    return count;
-  }
-  /// The values of array `name`, as T.
-  template <class T>
-  [[nodiscard]] std::vector<T> values(std::string_view name) const {
-    const std::size_t offset = std::stoull(attribute_of(array(name), "offset"));
-    const std::uint64_t count = byte_count(name);
-    REQUIRE(count % sizeof(T) == 0);
-    REQUIRE(offset + sizeof count + count <= block.size());
-    std::vector<T> v(count / sizeof(T));
-    std::memcpy(v.data(), block.data() + offset + sizeof count, count);
-    return v;
-  }
-};
 
 /// True for equal doubles or two NaN.
 [[nodiscard]] bool same(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
@@ -90,11 +42,11 @@ TEST_CASE("The grid CSV has the contract's columns and one row per point; the .v
   CHECK(csv.rfind("x,y,owner,ux,uy,exx,eyy,exy,gamma_max,e_vol,", 0) == 0);
   CHECK(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')) == f.size() + 1);
   CHECK_THAT(csv, Contains("nan"));
-  const BinaryVti vti(io::grid_vti_text(f));
-  CHECK(attribute_of(vti.xml.substr(vti.xml.find("<VTKFile")), "header_type") == "UInt64");
-  CHECK(attribute_of(vti.xml.substr(vti.xml.find("<ImageData")), "WholeExtent") ==
+  const AppendedFile vti(io::grid_vti_text(f));
+  CHECK(attribute(vti.xml.substr(vti.xml.find("<VTKFile")), "header_type") == "UInt64");
+  CHECK(attribute(vti.xml.substr(vti.xml.find("<ImageData")), "WholeExtent") ==
         "0 " + std::to_string(f.grid.nx - 1) + " 0 " + std::to_string(f.grid.ny - 1) + " 0 0");
-  CHECK(attribute_of(vti.xml.substr(vti.xml.find("<PointData")), "Scalars") == "gamma_max");
+  CHECK(attribute(vti.xml.substr(vti.xml.find("<PointData")), "Scalars") == "gamma_max");
   struct Expected {
     const char* name;
     const char* type;
@@ -114,13 +66,13 @@ TEST_CASE("The grid CSV has the contract's columns and one row per point; the .v
                                                            {"owner", "Int64", 1, 8},
                                                            {"inside", "UInt8", 1, 1}}) {
     INFO(name);
-    CHECK(attribute_of(vti.array(name), "type") == type);
-    CHECK(attribute_of(vti.array(name), "NumberOfComponents") == std::to_string(components));
-    CHECK(vti.byte_count(name) == f.size() * static_cast<std::size_t>(components) * value_size);
+    CHECK(attribute(data_array(vti.xml, name), "type") == type);
+    CHECK(attribute(data_array(vti.xml, name), "NumberOfComponents") == std::to_string(components));
+    CHECK(vti.count_of(name) == f.size() * static_cast<std::size_t>(components) * value_size);
   }
-  const std::vector<double> gamma = vti.values<double>("gamma_max"), u = vti.values<double>("displacement");
-  const std::vector<std::int64_t> owner = vti.values<std::int64_t>("owner");
-  const std::vector<std::uint8_t> inside = vti.values<std::uint8_t>("inside");
+  const std::vector<double> gamma = vti.values_of<double>("gamma_max"), u = vti.values_of<double>("displacement");
+  const std::vector<std::int64_t> owner = vti.values_of<std::int64_t>("owner");
+  const std::vector<std::uint8_t> inside = vti.values_of<std::uint8_t>("inside");
   std::size_t agree = 0;
   for (std::size_t k = 0; k < f.size(); ++k)
     agree += same(gamma[k], f.at(k).gamma_max) && std::isnan(gamma[k]) == (f.inside[k] == 0) && u[3 * k] == f.ux[k] &&
@@ -139,22 +91,22 @@ TEST_CASE("The .vti of a small field holds its grid and, in binary, its values w
   f.uy = {-0.1, -0.2, -0.3, -0.4, -0.5, -0.6};
   const double nan = std::numeric_limits<double>::quiet_NaN();
   f.strain = {{1e-3, 0, 0}, {2e-3, 0, 0}, {nan, nan, nan}, {0, 1e-3, 0}, {0, 0, 5e-4}, {-1e-3, 1e-3, 0}};
-  const BinaryVti vti(io::grid_vti_text(f));
+  const AppendedFile vti(io::grid_vti_text(f));
   const std::string_view image = vti.xml.substr(vti.xml.find("<ImageData"));
-  CHECK(attribute_of(image, "WholeExtent") == "0 2 0 1 0 0");
-  CHECK(attribute_of(image, "Origin") == "1 2 0");
-  CHECK(attribute_of(image, "Spacing") == "0.5 0.25 0.5");
-  const std::vector<double> exx = vti.values<double>("exx"), expected_exx{1e-3, 2e-3, nan, 0, 0, -1e-3};
+  CHECK(attribute(image, "WholeExtent") == "0 2 0 1 0 0");
+  CHECK(attribute(image, "Origin") == "1 2 0");
+  CHECK(attribute(image, "Spacing") == "0.5 0.25 0.5");
+  const std::vector<double> exx = vti.values_of<double>("exx"), expected_exx{1e-3, 2e-3, nan, 0, 0, -1e-3};
   REQUIRE(exx.size() == expected_exx.size());
   for (std::size_t k = 0; k < exx.size(); ++k) CHECK(same(exx[k], expected_exx[k]));
-  CHECK(std::isnan(vti.values<double>("theta1_deg")[2]));
-  CHECK(vti.values<double>("e_vol")[5] == 0.0);
-  CHECK(vti.values<double>("gamma_max")[4] == Approx(1e-3));
-  CHECK(vti.values<double>("ratio")[1] == 0.25);
-  CHECK(std::isinf(vti.values<double>("ratio")[2]));
-  CHECK(vti.values<std::int64_t>("owner") == std::vector<std::int64_t>{40, 41, -1, 40, 41, 40});
-  CHECK(vti.values<std::uint8_t>("inside") == f.inside);
-  const std::vector<double> u = vti.values<double>("displacement");
+  CHECK(std::isnan(vti.values_of<double>("theta1_deg")[2]));
+  CHECK(vti.values_of<double>("e_vol")[5] == 0.0);
+  CHECK(vti.values_of<double>("gamma_max")[4] == Approx(1e-3));
+  CHECK(vti.values_of<double>("ratio")[1] == 0.25);
+  CHECK(std::isinf(vti.values_of<double>("ratio")[2]));
+  CHECK(vti.values_of<std::int64_t>("owner") == std::vector<std::int64_t>{40, 41, -1, 40, 41, 40});
+  CHECK(vti.values_of<std::uint8_t>("inside") == f.inside);
+  const std::vector<double> u = vti.values_of<double>("displacement");
   REQUIRE(u.size() == 18);
   CHECK(u[3 * 5] == 0.6);
   CHECK(u[3 * 5 + 1] == -0.6);

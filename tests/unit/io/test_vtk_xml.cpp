@@ -21,7 +21,10 @@
 
 #include <interphase/core/io/vtk_xml.hpp>
 
+#include "vtk_appended.hpp"
+
 using namespace interphase;
+using namespace interphase::testing;
 
 // Named, not anonymous: the files of io/ compile as one translation unit.
 namespace vtk_xml_reading {
@@ -42,22 +45,6 @@ struct ScratchDirectory {
   }
 };
 
-[[nodiscard]] std::string file_bytes(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  REQUIRE(in);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-/// The value of attribute `name` in the first element of `xml`, "" if it has none.
-[[nodiscard]] std::string attribute(std::string_view xml, std::string_view name) {
-  const std::string key = " " + std::string(name) + "=\"";
-  const auto end_of_element = xml.find('>');
-  const auto at = xml.find(key);
-  if (at == std::string_view::npos || at > end_of_element) return "";
-  const auto begin = at + key.size();
-  return std::string(xml.substr(begin, xml.find('"', begin) - begin));
-}
-
 /// What lies between `<tag` and `</tag>` (or the element's `/>`), starting at the tag.
 [[nodiscard]] std::string_view element(std::string_view xml, std::string_view tag) {
   const auto with_attributes = xml.find("<" + std::string(tag) + ' ');
@@ -66,14 +53,6 @@ struct ScratchDirectory {
   REQUIRE(begin != std::string_view::npos);
   const auto close = xml.find("</" + std::string(tag) + '>', begin);
   return xml.substr(begin, close == std::string_view::npos ? xml.find("/>", begin) + 2 - begin : close - begin);
-}
-
-/// The DataArray element named `name` in `xml`.
-[[nodiscard]] std::string_view data_array(std::string_view xml, std::string_view name) {
-  const auto at = xml.find("Name=\"" + std::string(name) + '"');
-  REQUIRE(at != std::string_view::npos);
-  const auto begin = xml.rfind("<DataArray", at);
-  return xml.substr(begin, xml.find("/>", at) + 2 - begin);
 }
 
 /// True if every start tag in `xml` is closed in order, allowing `left_open` (outermost first)
@@ -94,52 +73,6 @@ struct ScratchDirectory {
   }
   return open == left_open;
 }
-
-/// A file's two parts: the XML before <AppendedData, and the raw block after its `_`.
-struct AppendedFile {
-  std::string bytes;
-  std::string_view xml, block;
-
-  explicit AppendedFile(const std::filesystem::path& path) : bytes(file_bytes(path)) {
-    const std::string_view all(bytes);
-    const auto appended = all.find("<AppendedData encoding=\"raw\">");
-    REQUIRE(appended != std::string_view::npos);
-    xml = all.substr(0, appended);
-    const auto underscore = all.find('_', appended);
-    REQUIRE(underscore != std::string_view::npos);
-    const std::string_view tail = "\n  </AppendedData>\n</VTKFile>\n";
-    REQUIRE(all.ends_with(tail));
-    block = all.substr(underscore + 1, all.size() - tail.size() - underscore - 1);
-  }
-
-  /// The byte count the block holds at `offset`.
-  [[nodiscard]] std::uint64_t count_at(std::size_t offset) const {
-    REQUIRE(offset + sizeof(std::uint64_t) <= block.size());
-    std::uint64_t count = 0;
-    std::memcpy(&count, block.data() + offset, sizeof count);  // unaligned: memcpy, not a cast
-    return count;
-  }
-
-  /// The values of the DataArray element `array`, of type T, checking its offset and count.
-  template <class T>
-  [[nodiscard]] std::vector<T> values(std::string_view array) const {
-    const std::size_t offset = std::stoull(attribute(array, "offset"));
-    const std::uint64_t count = count_at(offset);
-    REQUIRE(count % sizeof(T) == 0);
-    REQUIRE(offset + sizeof count + count <= block.size());
-    std::vector<T> v(count / sizeof(T));
-    std::memcpy(v.data(), block.data() + offset + sizeof count, count);
-    return v;
-  }
-
-  /// The offsets of all DataArray elements, in the order of the XML.
-  [[nodiscard]] std::vector<std::size_t> offsets() const {
-    std::vector<std::size_t> o;
-    for (auto at = xml.find("<DataArray"); at != std::string_view::npos; at = xml.find("<DataArray", at + 1))
-      o.push_back(std::stoull(attribute(xml.substr(at), "offset")));
-    return o;
-  }
-};
 
 /// Checks that the arrays follow one another in the block, each at the offset where the one
 /// before it ends, and that the last ends where the block does.
@@ -179,7 +112,7 @@ TEST_CASE("A .vtp holds points, vertex and line cells and point and cell arrays,
   REQUIRE(p.cells() == 8);
   io::write_vtp(dir.path / "net.vtp", p);
 
-  const AppendedFile f(dir.path / "net.vtp");
+  const AppendedFile f = AppendedFile::read(dir.path / "net.vtp");
   CHECK(f.bytes.rfind("<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\"", 0) == 0);
   const std::string_view head = element(f.xml, "VTKFile");
   CHECK(attribute(head, "version") == "1.0");
@@ -238,7 +171,7 @@ TEST_CASE("A .vtp without vertex cells has lines only, and its cell arrays one t
   p.lines.add_segment(0, 2);
   p.cell_data.emplace_back("fn", std::vector<double>{7.5});
   io::write_vtp(dir.path / "lines.vtp", p);
-  const AppendedFile f(dir.path / "lines.vtp");
+  const AppendedFile f = AppendedFile::read(dir.path / "lines.vtp");
   CHECK(attribute(element(f.xml, "Piece"), "NumberOfVerts") == "0");
   CHECK(f.xml.find("<Verts>") == std::string_view::npos);
   CHECK(f.values<double>(data_array(element(f.xml, "CellData"), "fn")) == std::vector<double>{7.5});
@@ -291,7 +224,7 @@ TEST_CASE("A .vti is a one-slice image of the grid whose binary arrays carry NaN
   image.point_data.emplace_back("flag", std::vector<std::uint8_t>(12, 1));
   io::write_vti(dir.path / "grid.vti", image);
 
-  const AppendedFile f(dir.path / "grid.vti");
+  const AppendedFile f = AppendedFile::read(dir.path / "grid.vti");
   CHECK(attribute(element(f.xml, "VTKFile"), "type") == "ImageData");
   CHECK(attribute(element(f.xml, "VTKFile"), "header_type") == "UInt64");
   const std::string_view grid = element(f.xml, "ImageData");
@@ -321,7 +254,7 @@ TEST_CASE("A computed array longer than the writer's block of tuples is written 
   image.point_data.push_back(io::DataArray::computed<std::int32_t>(
       "k", image.points(), 1, [](std::size_t k, std::span<std::int32_t> v) { v[0] = static_cast<std::int32_t>(k); }));
   io::write_vti(dir.path / "long.vti", image);
-  const AppendedFile f(dir.path / "long.vti");
+  const AppendedFile f = AppendedFile::read(dir.path / "long.vti");
   const std::vector<std::int32_t> k = f.values<std::int32_t>(data_array(f.xml, "k"));
   REQUIRE(k.size() == image.points());
   bool in_order = true;
