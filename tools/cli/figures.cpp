@@ -1,6 +1,7 @@
 // See figures.hpp.
 #include "figures.hpp"
 
+#include <dlfcn.h>
 #include <unistd.h>
 
 #include <array>
@@ -9,6 +10,7 @@
 #include <iostream>
 #include <string>
 #include <system_error>
+#include <vector>
 
 #include "shell_quote.hpp"
 
@@ -25,11 +27,21 @@ std::string python() { return fs::exists("/usr/bin/python3") ? "/usr/bin/python3
 
 fs::path plot_directory() {
   if (const char* env = std::getenv("INTERPHASE_PLOT_DIR"); env != nullptr && *env != '\0') return env;
+  // The installed tree this code came from: PREFIX/bin/interphase, or the Python module
+  // PREFIX/lib/python3/dist-packages/interphase/_interphase*.so, which dladdr names (the
+  // process is then python3's).
+  std::vector<fs::path> prefixes;
   std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const fs::path installed = exe.parent_path().parent_path() / "share" / "interphase" / "plot";
-    if (fs::exists(installed / "interface_shear.py")) return installed;
+  if (const fs::path exe = fs::read_symlink("/proc/self/exe", ec); !ec)
+    prefixes.push_back(exe.parent_path().parent_path());
+  Dl_info info{};
+  if (::dladdr(reinterpret_cast<void*>(&plot_directory), &info) != 0 && info.dli_fname != nullptr) {
+    const fs::path module = fs::weakly_canonical(info.dli_fname, ec);
+    prefixes.push_back(module.parent_path().parent_path().parent_path().parent_path().parent_path());
+  }
+  for (const fs::path& prefix : prefixes) {
+    const fs::path installed = prefix / "share" / "interphase" / "plot";
+    if (fs::exists(installed / "interface_shear.py", ec)) return installed;
   }
   return INTERPHASE_SOURCE_PLOT_DIR;
 }

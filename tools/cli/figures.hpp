@@ -18,8 +18,9 @@ inline bool draw_run_figures(const std::filesystem::path& run_dir, std::ostream&
   return run_plot_script("interface_shear.py", run_dir, out);
 }
 
-/// Where the plotting scripts are: $INTERPHASE_PLOT_DIR, else share/interphase/plot beside
-/// the installed program, else the source tree this program was built from.
+/// Where the plotting scripts are: $INTERPHASE_PLOT_DIR, else share/interphase/plot in the
+/// installed tree of this program (or of the Python module this code is linked into), else
+/// the source tree it was built from.
 std::filesystem::path plot_directory();
 
 }  // namespace interphase::cli
