@@ -93,11 +93,16 @@ TEST_CASE("The report's calibration map and strain-method section follow their f
                     bands["band_measures"]["strain"]["strips"]["p90_d50"] = 5.0;
                   });
   // Simulation A (group-1, R_t = 1 D50) on three samples: a packing at rest each, and rupture
-  // band widths of 2.0 (nearest) and 2.0 + 0.3 seed (O'Sullivan) on the half grid.
+  // band widths of 2.0 (nearest) and 2.0 + 0.3 seed (O'Sullivan) on the half grid; the fields'
+  // bands 4 + seed (rotation), 5 + 2 seed on two samples (dilation) and 3 (D2min).
   synthetic_sweep(
       dir.path() / "group-1", "group-1", "interface_shear.surface.rt_d50", {"1.0"}, 3,
       [&](std::size_t, int seed, report_json& summary, report_json& bands, const fs::path& run) {
         summary["first_peak_stress_ratio"] = 0.57;
+        auto& fields = bands["band_measures"]["fields"];
+        fields["rotation"]["thickness_d50"] = 4.0 + seed;
+        fields["dilation"]["thickness_d50"] = seed < 3 ? report_json(5.0 + 2.0 * seed) : report_json(nullptr);
+        fields["d2min"]["thickness_d50"] = 3.0;
         bands["method_sharpness"]["half_grid"] = {{"nearest_d50", 2.0}, {"osullivan_d50", 2.0 + 0.3 * seed}};
         bands["method_sharpness"]["study_grid"] = {{"nearest_d50", 2.0}, {"osullivan_d50", 2.1}};
         write_start(run / "snapshots" / "start.csv", static_cast<unsigned>(seed));
@@ -143,5 +148,9 @@ TEST_CASE("The report's calibration map and strain-method section follow their f
   CHECK(slip.at("engine").at("n") == 3);
   CHECK(slip.at("engine").at("mean").get<double>() > 0.25);
   CHECK_THAT(md, Contains("| 0.50 | O'Sullivan, support 3 D50 |"));
+  // The fields' bands beside the thickness findings: 6 +- t(0.975, 2) / sqrt(3) = 6 +- 2.48,
+  // 8 +- t(0.975, 1) sqrt(2) / sqrt(2) = 8 +- 12.71 over the two found, and 3 +- 0.
+  CHECK_THAT(md, Contains("rotation 6.0 ± 2.5, dilation 8.0 ± 12.7 (2 of 3 found), D2min 3.0 ± 0.0 D50"));
+  CHECK_THAT(md, Contains("| 6.0 ± 2.5 | 8.0 ± 12.7 (2 found) | 3.0 ± 0.0 |"));
   CHECK(fs::exists(dir.path() / "figures" / "calibration_map.png"));
 }

@@ -378,7 +378,8 @@ class Study {
          << "The measure that reads those words is the height where column 9's excess displacement falls to 10 % "
             "of its value at the surface, at 2 mm (docs/guide/bands.md says why, and gives the others); the strain "
             "field's is the 90th percentile of the strips' band at steady state. The table gives every measure, "
-            "from the asperity tips.\n\n";
+            "from the asperity tips; the last three are the coarse-grained fields' half-maximum bands of the "
+            "grains' rotation, the dilation and D2min since the start of shearing, at steady state.\n\n";
     const SweepData* g1 = sweep("group-1");
     if (g1 == nullptr || g1->ensembles.empty()) {
       r.md << missing("group-1", dir_) << "\n\n";
@@ -392,7 +393,10 @@ class Study {
         {"band_column_knee_d50", "column, knee"},
         {"band_strain_half_maximum_d50", "strain, rows"},
         {"band_strain_strips_p90_d50", "strain, strips p90"},
-        {"band_strain_strips_max_d50", "strain, strips max"}};
+        {"band_strain_strips_max_d50", "strain, strips max"},
+        {"band_rotation_d50", "rotation"},
+        {"band_dilation_d50", "dilation"},
+        {"band_d2min_d50", "D2min"}};
     r.md << "| R_t/D50 | first peak |";
     for (const auto& [key, label] : measures) r.md << " " << label << " |";
     r.md << "\n|---|---|";
@@ -426,8 +430,16 @@ class Study {
                                      e->metrics[metric("band_strain_strips_p90_d50")],
                                      {},
                                      1});
+      const auto field = [&](const char* key) {
+        const auto& m = e->metrics[metric(key)];
+        return with_interval(m, 1) +
+               (m.n < e->finished ? " (" + std::to_string(m.n) + " of " + std::to_string(e->finished) + " found)" : "");
+      };
       r.md << "- Simulation " << label << ", column 9: " << r.sentence(column)
-           << "; strain field: " << r.sentence(strain) << ".\n";
+           << "; strain field: " << r.sentence(strain)
+           << ". From the fields, not judged (the paper reads its band off the columns and the strain): rotation "
+           << field("band_rotation_d50") << ", dilation " << field("band_dilation_d50") << ", D2min "
+           << field("band_d2min_d50") << " D50.\n";
     }
     r.md << "\n" << figure("group-1", "sweep_thickness.png") << figure("group-1", "sweep_column9.png");
   }
