@@ -176,11 +176,8 @@ void write(Particles& p, ParticleQuantity q, const py::handle& ids, const py::ha
   } else {
     const auto a = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(ids);
     if (!a || a.ndim() != 1) throw InputError(std::string(name) + ": ids: expected a one-dimensional array of ids");
-    for (py::ssize_t m = 0; m < a.size(); ++m) {
-      const auto row = w.row_of(a.data()[m]);
-      if (!row) throw InputError(std::string(name) + ": no particle has id " + std::to_string(a.data()[m]));
-      rows.push_back(*row);
-    }
+    if (const auto missing = w.rows_of({a.data(), static_cast<std::size_t>(a.size())}, rows))
+      throw InputError(std::string(name) + ": no particle has id " + std::to_string(*missing));
   }
   const std::size_t k = components(q);
   const auto v = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(values);

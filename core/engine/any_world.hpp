@@ -44,6 +44,29 @@ class AnyWorld {
     return static_cast<std::size_t>(it - ids_.begin());
   }
 
+  /// The rows of particles `ids`, in their order; the first id no particle has, if any. Sorted
+  /// ids are matched in one pass over both lists, others by binary search.
+  [[nodiscard]] std::optional<std::int64_t> rows_of(std::span<const std::int64_t> ids,
+                                                    std::vector<std::size_t>& rows) const {
+    rows.clear();
+    rows.reserve(ids.size());
+    if (std::is_sorted(ids.begin(), ids.end())) {
+      std::size_t r = 0;
+      for (const std::int64_t id : ids) {
+        while (r < ids_.size() && ids_[r] < id) ++r;
+        if (r == ids_.size() || ids_[r] != id) return id;
+        rows.push_back(r);
+      }
+      return std::nullopt;
+    }
+    for (const std::int64_t id : ids) {
+      const auto row = row_of(id);
+      if (!row) return id;
+      rows.push_back(*row);
+    }
+    return std::nullopt;
+  }
+
   /// Whether the model holds spins, rotations and torques (a frictionless one does not; they
   /// read as zero and cannot be written).
   [[nodiscard]] virtual bool rotates() const noexcept = 0;

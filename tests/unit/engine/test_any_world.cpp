@@ -92,6 +92,17 @@ TEST_CASE("AnyWorld reads every particle in id order across reorders of the stor
   CHECK(w.statistics().reorders >= 20);
   CHECK(reordered >= 10);
   CHECK(!any.row_of(99).has_value());
+  // Rows of a list of ids: sorted ones in one pass, others one by one; the first missing named.
+  std::vector<std::size_t> rows;
+  const std::vector<std::int64_t> ascending{sorted[2], sorted[2], sorted[50], sorted[95]},
+      shuffled{sorted[50], sorted[2]};
+  CHECK(!any.rows_of(ascending, rows));
+  CHECK(rows == std::vector<std::size_t>{2, 2, 50, 95});
+  CHECK(!any.rows_of(shuffled, rows));
+  CHECK(rows == std::vector<std::size_t>{50, 2});
+  const std::vector<std::int64_t> missing_sorted{sorted[3], 5000}, missing_shuffled{sorted[9], 7, sorted[1]};
+  CHECK(any.rows_of(missing_sorted, rows) == 5000);
+  CHECK(any.rows_of(missing_shuffled, rows) == 7);
   CHECK(any.steps() == w.steps());
 }
 
