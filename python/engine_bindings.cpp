@@ -554,12 +554,25 @@ void bind_engine(py::module_& m) {
           "prepare",
           [](const std::shared_ptr<PyInterfaceShear>& self) {
             self->use_threads();
-            const Particles::Stepping stepping(*self);
-            py::gil_scoped_release release;
-            self->engine_session().prepare();
+            std::exception_ptr pending;  // the Python error a signal raised, raised once the preparation stops
+            const auto interrupted = [&] {
+              py::gil_scoped_acquire gil;
+              if (PyErr_CheckSignals() == 0) return false;
+              pending = std::make_exception_ptr(py::error_already_set());
+              return true;
+            };
+            try {
+              const Particles::Stepping stepping(*self);
+              py::gil_scoped_release release;
+              self->engine_session().prepare(interrupted);
+            } catch (const cli::PreparationInterrupted&) {
+              if (pending) std::rethrow_exception(pending);
+              throw;
+            }
           },
           "Prepares the sample (radius expansion and consolidation under the normal stress) and writes the start of "
-          "shearing. The GIL is released; Ctrl-C during preparation is seen once it ends.")
+          "shearing. The GIL is released. Ctrl-C stops it within a few thousand steps with KeyboardInterrupt; the "
+          "half-made sample is then lost, and the test must be opened again.")
       .def("shear", &shear_test, py::arg("until_mm") = py::none(), py::arg("every_mm") = py::none(),
            py::arg("callback") = py::none(),
            "Shears on to until_mm of shear displacement (None: the scene's end), stopping at the first row of the "

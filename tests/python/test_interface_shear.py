@@ -5,7 +5,9 @@ leaves a checkpoint the command line finishes), and refuses calls out of order."
 import gc
 import json
 import os
+import signal
 import subprocess
+import threading
 
 import numpy as np
 import pytest
@@ -115,3 +117,21 @@ def test_calls_out_of_order_and_bad_scenes_are_refused(tmp_path):
         interphase.InterfaceShear.from_file(SETTLING)
     with pytest.raises(interphase.InputError, match=r"interface_shear\.lenght: unknown key"):
         interphase.InterfaceShear.from_file(TINY_SHEAR, overrides={"interface_shear.lenght": 0.02})
+
+
+def test_ctrl_c_stops_a_preparation_and_the_half_made_sample_is_refused():
+    # A budget so large the preparation outlasts the timer.
+    test = interphase.InterfaceShear.from_file(TINY_SHEAR, overrides={"interface_shear.preparation.max_steps": 5_000_000},
+                                               threads=1)
+    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            test.prepare()
+    finally:
+        timer.cancel()
+    assert not test.prepared
+    with pytest.raises(interphase.InputError, match="interrupted"):
+        test.prepare()
+    with pytest.raises(interphase.InputError, match="prepare"):
+        test.shear()

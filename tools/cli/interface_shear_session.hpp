@@ -6,6 +6,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "interphase/core/engine/any_world.hpp"
@@ -15,13 +16,20 @@
 
 namespace interphase::cli {
 
+/// An interrupted preparation (InterfaceShearSession::prepare).
+struct PreparationInterrupted : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 class InterfaceShearSession {
  public:
   virtual ~InterfaceShearSession() = default;
 
   /// Prepares the sample and writes the start of shearing (snapshots/start.csv and its
-  /// companions, surface.csv, a checkpoint). InputError if it is prepared already.
-  virtual void prepare() = 0;
+  /// companions, surface.csv, a checkpoint). `interrupted()` is asked every few thousand
+  /// steps; true ends the preparation with PreparationInterrupted, and the sample is lost
+  /// (a later prepare() is an InputError). InputError if it is prepared already.
+  virtual void prepare(const std::function<bool()>& interrupted) = 0;
   [[nodiscard]] virtual bool prepared() const noexcept = 0;
   /// Shears on to `until` m of shear (nullopt: the scene's end), calling on_row(row) after
   /// each row of series.csv; on_row returning true stops there (at the last row it is too late:

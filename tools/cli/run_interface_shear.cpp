@@ -232,12 +232,19 @@ class ShearRun {
   /// Prepares the sample and writes the start of shearing: its snapshot and frame,
   /// surface.csv and the first checkpoint.
   void prepare() {
+    prepare([] { return false; });
+  }
+  /// The same, asking `interrupted()` as preparation goes (every few thousand steps): true ends
+  /// it with PreparationInterrupted, and the sample is lost.
+  template <class Interrupted>
+  void prepare(Interrupted&& interrupted) {
     auto& test = *test_;
     auto& world = test.world();
     Progress progress(options_.progress, 1);
     status_.update({"preparing", 0.0, 1e3 * spec_.shear_displacement});
     try {
       test.prepare([&](const char* stage, double fraction) {
+        if (interrupted()) throw PreparationInterrupted("interface shear: the preparation was interrupted");
         monitor_->check_health(world);
         progress.report(fraction, [&] { return std::string(stage) + ", step " + std::to_string(world.steps()); });
       });
@@ -856,9 +863,16 @@ class ShearSession final : public InterfaceShearSession {
     run_.begin();
   }
 
-  void prepare() override {
+  void prepare(const std::function<bool()>& interrupted) override {
+    if (lost_)
+      throw InputError("interface shear: the preparation was interrupted and the sample lost; open the test again");
     if (run_.prepared()) throw InputError("interface shear: the sample is prepared already");
-    run_.prepare();
+    try {
+      run_.prepare(interrupted);
+    } catch (const PreparationInterrupted&) {
+      lost_ = true;
+      throw;
+    }
   }
   [[nodiscard]] bool prepared() const noexcept override { return run_.prepared(); }
   bool shear(std::optional<double> until, const std::function<bool(const ShearState&)>& on_row) override {
@@ -876,6 +890,7 @@ class ShearSession final : public InterfaceShearSession {
  private:
   ShearRun<Model, Precision> run_;
   AnyWorldOf<World<Model, Precision>> world_;
+  bool lost_ = false;  ///< an interrupted preparation left the sample half made
 };
 
 }  // namespace
