@@ -192,6 +192,17 @@ TEST_CASE("interphase run of a small interface shear test writes the contract's 
   const std::string pvd = slurp(out / "paraview" / "run.pvd");
   CHECK(std::count(pvd.begin(), pvd.end(), '\n') == 5 + 4 * 4);  // start, 0.10, 0.20 and final mm, four parts each
   CHECK_THAT(slurp(split / "summary.json"), Contains("\"resumed\": true"));
+  // With figures, stopped at 0.04 mm, between the frames at 0 and 0.05 mm: the resumed session
+  // writes the frame due before its first row, and the animation has all 5.
+  const fs::path framed = dir.path() / "framed";
+  REQUIRE(run_main({"run", file.string(), "--out", framed.string(), "--no-progress", "--stop-at", "0.04"}).status == 0);
+  REQUIRE(run_main({"run", "--resume", framed.string(), "--no-progress"}).status == 0);
+  const std::string framed_probe =
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+      "stream=nb_read_frames -of csv=p=0 '" +
+      (framed / "figures" / "shear.mp4").string() + "' > '" + probe.string() + "'";
+  REQUIRE(std::system(framed_probe.c_str()) == 0);
+  CHECK(slurp(probe) == "5\n");
   // A finished run has nothing to resume; a changed scene refuses to resume.
   const auto again = run_main({"run", "--resume", split.string(), "--no-progress"});
   CHECK(again.status == 2);

@@ -189,6 +189,7 @@ class ShearRun {
     test_->serialize(r);
     if (!r.done()) throw StateError("checkpoint: trailing bytes");
     resumed_ = true;
+    checkpoint_u_ = test_->shear_displacement();
   }
 
   /// A fork (fork_interface_shear): the run continues from `from`'s checkpoint into this run's
@@ -540,7 +541,9 @@ class ShearRun {
     const int n = spec_.frames;
     if (!options_.figures || n < 2) return;
     const double step = spec_.shear_displacement / (n - 1);
-    if (next_frame_ < 0) next_frame_ = resumed_ ? static_cast<int>(std::floor(u / step + 1e-9)) + 1 : 0;
+    // Resumed: the earlier sessions wrote the frames due by the checkpoint's row (each one at
+    // the first row at or past it, as here).
+    if (next_frame_ < 0) next_frame_ = resumed_ ? static_cast<int>(std::floor((checkpoint_u_ + 1e-12) / step)) + 1 : 0;
     const fs::path dir = out_ / "frames";
     while (next_frame_ < n && u >= next_frame_ * step - 1e-12) {
       fs::create_directories(dir);
@@ -719,6 +722,7 @@ class ShearRun {
   fs::path out_;
   io::ParaviewSeries paraview_{out_};  ///< after out_, which it is built from
   int next_frame_ = -1;                ///< the animation's next frame; -1: not yet known
+  double checkpoint_u_ = 0.0;          ///< the shear displacement a resumed run's checkpoint holds, m
   std::optional<InterfaceShearTest<Model, Precision>> test_;
   ShearRecord record_;
   bool resumed_ = false;
