@@ -39,14 +39,8 @@ class SimulationOf final : public Simulation {
  public:
   explicit SimulationOf(const scene::SceneSpec& spec)
       : world_(scene::build_world<Model>(spec)), plan_(scene::plan_time_step(world_, spec)), safety_(spec.time.safety) {
-    scene_steps_ =
-        spec.time.steps
-            ? *spec.time.steps
-            : std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(*spec.time.duration / plan_.dt - 1e-9)));
-    const double critical = plan_.at_working_force.critical();
-    if (!plan_.automatic && std::isfinite(critical) && plan_.dt > critical)
-      std::cerr << "interphase: warning: time.dt = " << plan_.dt << " s is above the critical step " << critical
-                << " s expected at the working force " << plan_.working_force << " N; the run may become unstable\n";
+    scene_steps_ = scene::scene_steps(spec, plan_.dt);
+    if (const auto warning = scene::time_step_warning(plan_)) std::cerr << "interphase: warning: " << *warning << "\n";
     world_.initialise();
     const auto& initial = spec.initial_state;
     if (const auto warning =

@@ -3,6 +3,10 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <optional>
+#include <sstream>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -78,6 +82,23 @@ World<Model> build_world(const SceneSpec& spec) {
   if (spec.neighbours.skin) w.set_skin(*spec.neighbours.skin);
   w.set_reorder_every(spec.neighbours.reorder_every);
   return w;
+}
+
+/// The steps of the scene's [time] table at time step `dt`: time.steps, or time.duration over
+/// dt rounded up (at least one).
+inline std::int64_t scene_steps(const SceneSpec& spec, double dt) {
+  if (spec.time.steps) return *spec.time.steps;
+  return std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(*spec.time.duration / dt - 1e-9)));
+}
+
+/// The warning a given time.dt above the critical step at the working force deserves, if any.
+inline std::optional<std::string> time_step_warning(const TimeStepPlan& ts) {
+  const double critical = ts.at_working_force.critical();
+  if (ts.automatic || !std::isfinite(critical) || !(ts.dt > critical)) return std::nullopt;
+  std::ostringstream m;
+  m << "time.dt = " << ts.dt << " s is above the critical step " << critical << " s expected at the working force "
+    << ts.working_force << " N; the run may become unstable";
+  return m.str();
 }
 
 /// The scene's time step, set on `w`: time.dt if given, else time.safety of the critical step at

@@ -92,14 +92,9 @@ template <class Model>
 int run_with(const scene::SceneSpec& spec, const RunOptions& options) {
   auto world = scene::build_world<Model>(spec);
   const TimeStepPlan ts = scene::plan_time_step(world, spec);
-  const std::int64_t total_steps =
-      spec.time.steps
-          ? *spec.time.steps
-          : std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(*spec.time.duration / ts.dt - 1e-9)));
+  const std::int64_t total_steps = scene::scene_steps(spec, ts.dt);
   const double critical = ts.at_working_force.critical();
-  if (!ts.automatic && std::isfinite(critical) && ts.dt > critical)
-    std::cerr << "interphase: warning: time.dt = " << ts.dt << " s is above the critical step " << critical
-              << " s expected at the working force " << ts.working_force << " N; the run may become unstable\n";
+  if (const auto warning = scene::time_step_warning(ts)) std::cerr << "interphase: warning: " << *warning << "\n";
 
   world.initialise();
   using Monitor = scene::RunMonitor<decltype(world)>;
