@@ -19,6 +19,7 @@
 #include "bindings.hpp"
 #include "interface_shear_session.hpp"
 #include "interphase/core/engine/any_world.hpp"
+#include "interphase/core/engine/state_archive.hpp"
 #include "interphase/core/error.hpp"
 #include "scene_loader.hpp"
 #include "simulation.hpp"
@@ -61,6 +62,11 @@ class Particles {
     check_idle();
     return engine_world();
   }
+  /// RuntimeError while a step is under way.
+  void check_idle() const {
+    if (stepping_)
+      throw std::runtime_error("interphase: the engine is stepping this object in another thread; wait for it");
+  }
   /// The state was set from outside.
   virtual void state_set() {}
   /// Before the engine runs: the OpenMP thread count this object was opened with.
@@ -95,10 +101,6 @@ class Particles {
 
  protected:
   [[nodiscard]] virtual AnyWorld& engine_world() = 0;
-  void check_idle() const {
-    if (stepping_)
-      throw std::runtime_error("interphase: the engine is stepping this object in another thread; wait for it");
-  }
   int threads_ = 0;
 
  private:
@@ -536,7 +538,27 @@ void bind_engine(py::module_& m) {
           "scene_steps", [](PySimulation& s) { return s.sim().scene_steps(); },
           "The steps of the scene's [time] table: what run() takes by default.")
       .def_property_readonly(
-          "model", [](PySimulation& s) { return s.sim().model(); }, "The contact model bundle, described.");
+          "model", [](PySimulation& s) { return s.sim().model(); }, "The contact model bundle, described.")
+      .def(
+          "save_state",
+          [](PySimulation& s) {
+            s.check_idle();
+            return py::bytes(s.sim().save_state());
+          },
+          "The whole state (particles, walls, contact springs, clock) as bytes, to restore_state() later.")
+      .def(
+          "restore_state",
+          [](PySimulation& s, const py::bytes& state) {
+            s.check_idle();
+            try {
+              s.sim().restore_state(std::string_view(state));
+            } catch (const StateError& e) {
+              throw InputError(std::string("restore_state: ") + e.what());
+            }
+          },
+          py::arg("state"),
+          "Continues from a state save_state() gave, bit for bit, on a simulation of the same contact model. "
+          "InputError for bytes that are not such a state.");
   add_particle_access(sim);
 
   py::class_<PyInterfaceShear, std::shared_ptr<PyInterfaceShear>> shear(

@@ -10,6 +10,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <string_view>
 
 #include "interphase/core/engine/any_world.hpp"
 #include "interphase/core/error.hpp"
@@ -32,6 +33,11 @@ class Simulation {
   /// The steps of the scene's [time] table (time.steps, or time.duration over dt).
   [[nodiscard]] virtual std::int64_t scene_steps() const noexcept = 0;
   [[nodiscard]] virtual std::string model() const = 0;
+  /// World::save_state(): the whole state as bytes.
+  [[nodiscard]] virtual std::string save_state() const = 0;
+  /// Continues from a state save_state() gave, bit for bit (StateError for bytes that are not a
+  /// state of this model); the energy audit starts again from it.
+  virtual void restore_state(std::string_view bytes) = 0;
 };
 
 template <class Model>
@@ -81,6 +87,12 @@ class SimulationOf final : public Simulation {
   [[nodiscard]] AnyWorld& world() noexcept override { return *view_; }
   [[nodiscard]] std::int64_t scene_steps() const noexcept override { return scene_steps_; }
   [[nodiscard]] std::string model() const override { return Model::describe(); }
+  [[nodiscard]] std::string save_state() const override { return world_.save_state(); }
+  void restore_state(std::string_view bytes) override {
+    world_.restore_state(bytes);
+    view_.emplace(world_);  // the restored state may hold other particles
+    restart_audit();
+  }
 
  private:
   using Monitor = scene::RunMonitor<World<Model>>;

@@ -222,6 +222,39 @@ def test_while_one_thread_steps_a_simulation_the_others_are_refused():
     assert sim.steps_done == 40_000 and np.isfinite(sim.positions).all()
 
 
+def test_a_saved_state_continues_bit_for_bit():
+    sim = interphase.Simulation.from_file(SETTLING, threads=1)
+    sim.step(500)
+    state = sim.save_state()
+    sim.step(700)
+    expected = sim.snapshot()
+    sim.restore_state(state)
+    assert sim.steps_done == 500
+    sim.step(700)
+    again = sim.snapshot()
+    for column in ("x", "y", "vx", "omega", "rotation", "fx", "torque"):
+        assert np.array_equal(again[column], expected[column]), column
+    # Another simulation of the same model takes it; one of another model refuses it.
+    other = interphase.Simulation.from_file(SETTLING, threads=1)
+    other.restore_state(state)
+    assert other.steps_done == 500 and np.array_equal(other.ids, sim.ids)
+    # One of the same model and materials but another single grain takes it, the grains with it.
+    steel = '[[materials]]\nname = "steel"\ndensity = 7850.0\nshear_modulus = 79.0e9\npoisson = 0.3\n'
+    rolling = '[[friction]]\npair = ["sand", "sand"]\nsliding = 0.5\nrolling = 0.05\n'
+    single = interphase.Simulation.from_string('[model]\nrolling = "epsd"\n' + SAND + steel + rolling +
+                                               particle(1, 0.0, 0.0, 1e-3) + "[time]\nsteps = 1\n")
+    assert len(single) == 1 and single.model == sim.model
+    single.restore_state(state)
+    assert len(single) == len(sim) and np.array_equal(single.ids, sim.ids)
+    single.step(700)
+    assert np.array_equal(single.positions, sim.positions)
+    free_fall = interphase.Simulation.from_string(SAND + FRICTIONLESS + particle(1, 0.0, 0.0, 1e-3) + "[time]\nsteps = 1\n")
+    with pytest.raises(interphase.InputError, match="restore_state"):
+        free_fall.restore_state(state)
+    with pytest.raises(interphase.InputError, match="restore_state"):
+        sim.restore_state(b"not a state")
+
+
 def test_bad_scenes_raise_input_error_naming_the_key():
     text = SAND + FRICTION + particle(1, 0.0, 0.0, 1e-3) + "[time]\nsteps = 1\nstesp = 10\n"
     line = text.splitlines().index("stesp = 10") + 1
