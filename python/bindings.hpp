@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "interphase/core/engine/world_types.hpp"
 #include "run_scene.hpp"
 
 namespace interphase::python {
@@ -19,6 +20,9 @@ std::vector<std::string> overrides_of(const pybind11::handle& overrides);
 /// overrides) written into `out`.
 cli::RunOptions run_options(const std::string& scene, const std::vector<std::string>& overrides, const std::string& out,
                             int threads, bool figures, bool progress);
+
+/// Contacts as the dict of arrays Python gets: i, j, x, y, nx, ny, fn, ft, overlap, sliding.
+pybind11::dict contact_arrays(const std::vector<ContactRecord>& contacts);
 
 /// Simulation, InterfaceShear and Wall.
 void bind_engine(pybind11::module_& m);

@@ -198,8 +198,9 @@ void write(Particles& p, ParticleQuantity q, const py::handle& ids, const py::ha
   p.state_set();
 }
 
-py::dict contacts_of(Particles& p) {
-  const std::vector<ContactRecord> c = p.world().contacts();
+}  // namespace
+
+py::dict contact_arrays(const std::vector<ContactRecord>& c) {
   const auto n = static_cast<py::ssize_t>(c.size());
   py::array_t<std::int64_t> i(n), j(n);
   py::array_t<double> x(n), y(n), nx(n), ny(n), fn(n), ft(n), overlap(n);
@@ -216,6 +217,10 @@ py::dict contacts_of(Particles& p) {
   d["fn"] = fn, d["ft"] = ft, d["overlap"] = overlap, d["sliding"] = sliding;
   return d;
 }
+
+namespace {
+
+py::dict contacts_of(Particles& p) { return contact_arrays(p.world().contacts()); }
 
 /// The state in id order as interphase.strain takes it: id, x, y, radius, rotation and the
 /// rest of a snapshot file's columns.

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "bands_command.hpp"
@@ -19,6 +20,7 @@
 #include "grid_options.hpp"
 #include "interphase/core/analysis/band_orientation.hpp"
 #include "interphase/core/error.hpp"
+#include "interphase/core/io/contacts_csv.hpp"
 #include "interphase/core/io/snapshot_reader.hpp"
 #include "interphase/core/strain/strain.hpp"
 #include "interphase/core/version.hpp"
@@ -29,6 +31,10 @@ namespace py = pybind11;
 using namespace interphase;
 
 namespace {
+
+std::string path_of(const py::object& path_like) {
+  return py::str(py::module_::import("os").attr("fspath")(path_like)).cast<std::string>();
+}
 
 /// A float64 array copied from any array-like of numbers, one-dimensional, `n` long when n > 0.
 std::vector<double> doubles(const py::handle& value, std::string_view name, std::size_t n) {
@@ -44,8 +50,7 @@ std::vector<double> doubles(const py::handle& value, std::string_view name, std:
 /// from a snapshot file (CSV or LAMMPS dump), with the reason for bad input.
 io::SnapshotFile snapshot_of(const py::handle& source, std::string_view what) {
   if (py::isinstance<py::str>(source) || py::hasattr(source, "__fspath__")) {
-    const std::string path = py::str(py::module_::import("os").attr("fspath")(source));
-    return io::read_snapshot(path);
+    return io::read_snapshot(path_of(py::reinterpret_borrow<py::object>(source)));
   }
   if (!py::isinstance<py::dict>(source))
     throw InputError(std::string(what) + ": expected a dict of arrays (id, x, y, radius, rotation) or a file path");
@@ -97,6 +102,20 @@ py::array_t<double> grid_array(const strain::Grid& g, const std::vector<double>&
   py::array_t<double> a({static_cast<py::ssize_t>(g.ny), static_cast<py::ssize_t>(g.nx)});
   std::copy(v.begin(), v.end(), a.mutable_data());
   return a;
+}
+
+/// A snapshot's columns as arrays, in the file's order; mass only where the file has it.
+py::dict snapshot_arrays(const io::Snapshot& s) {
+  py::dict d;
+  const auto n = static_cast<py::ssize_t>(s.size());
+  d["id"] = py::array_t<std::int64_t>(n, s.id.data());
+  const std::pair<const char*, const std::vector<double>*> columns[] = {
+      {"x", &s.x},   {"y", &s.y},          {"radius", &s.radius}, {"rotation", &s.rotation},
+      {"vx", &s.vx}, {"vy", &s.vy},        {"omega", &s.omega},   {"fx", &s.fx},
+      {"fy", &s.fy}, {"torque", &s.torque}};
+  for (const auto& [name, values] : columns) d[name] = py::array_t<double>(n, values->data());
+  if (s.has_mass()) d["mass"] = py::array_t<double>(n, s.mass.data());
+  return d;
 }
 
 py::dict strain_field(const py::handle& ref_source, const py::handle& cur_source, const py::handle& spacing,
@@ -191,6 +210,14 @@ PYBIND11_MODULE(_interphase, m) {
       },
       py::arg("run_dir"), py::arg("plots"));
   python::bind_engine(m);
+  m.def(
+      "read_snapshot",
+      [](const py::object& path) { return snapshot_arrays(io::read_snapshot(path_of(path)).snapshot); },
+      py::arg("path"));
+  m.def(
+      "read_contacts",
+      [](const py::object& path) { return python::contact_arrays(io::read_contacts_csv(path_of(path))); },
+      py::arg("path"));
   m.def("strain", &strain_field, py::arg("ref"), py::arg("cur"), py::arg("spacing") = py::none(),
         py::arg("measure") = "green", py::arg("method") = "nearest");
 }

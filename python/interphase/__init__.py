@@ -29,8 +29,8 @@ from ._interphase import InputError, InstabilityError, InterfaceShear, Simulatio
 from . import _interphase
 
 __all__ = [
-    "InputError", "InstabilityError", "InterfaceShear", "Simulation", "Wall", "__version__", "bands", "orient", "run",
-    "strain",
+    "InputError", "InstabilityError", "InterfaceShear", "Simulation", "Wall", "__version__", "bands", "orient",
+    "read_contacts", "read_snapshot", "run", "strain",
 ]
 
 
@@ -91,3 +91,20 @@ def strain(ref, cur, spacing=None, measure="green", method="nearest"):
     arrays are new copies. The GIL is released while the field is computed.
     """
     return _interphase.strain(ref, cur, spacing, measure, method)
+
+
+def read_snapshot(path):
+    """A snapshot file (a snapshot CSV, with or without the forces and masses, or a LAMMPS text
+    dump) as a dict of arrays in the file's order: id, x, y, radius, rotation, vx, vy, omega,
+    fx, fy, torque and mass (when the file has it); columns the file lacks read as zeros. The
+    values are the file's to the bit. Raises InputError naming the file, line and column of bad input.
+    """
+    return _interphase.read_snapshot(path)
+
+
+def read_contacts(path):
+    """A contacts file (snapshots/NAME-contacts.csv) as the dict of arrays Simulation.contacts()
+    gives: i, j, x, y, nx, ny, fn, ft, overlap, sliding. Raises InputError naming the file,
+    line and column of bad input.
+    """
+    return _interphase.read_contacts(path)

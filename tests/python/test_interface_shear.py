@@ -70,6 +70,16 @@ def test_a_test_driven_from_python_is_the_command_line_run(tmp_path):
     for name in series.dtype.names:
         assert np.array_equal(test.series[name], series[name]), name
     assert test.series["step"].dtype == np.int64
+    # The final snapshot and its contacts, read back, are the test's state to the bit.
+    final = interphase.read_snapshot(out / "snapshots" / "final.csv")
+    order = np.argsort(final["id"])
+    snap = test.snapshot()
+    for column in ("x", "y", "radius", "rotation", "vx", "omega", "fx", "torque", "mass"):
+        assert np.array_equal(snap[column], final[column][order]), column
+    written, contacts = interphase.read_contacts(out / "snapshots" / "final-contacts.csv"), test.contacts()
+    assert len(contacts["i"]) > 100 and (contacts["j"] < 0).any()
+    for column in contacts:
+        assert np.array_equal(contacts[column], written[column]), column
     with pytest.raises(interphase.InputError, match="finished"):
         test.shear()
 

@@ -83,15 +83,21 @@ def test_a_head_on_impact_lasts_as_long_as_hertz_says():
 
 
 def test_stepping_from_python_gives_the_command_line_run_to_the_bit(tmp_path):
-    interphase.run(SETTLING, tmp_path / "cli", overrides={"time.duration": 0.001}, threads=1)
-    sim = interphase.Simulation.from_file(SETTLING, overrides={"time.duration": 0.001}, threads=1)
+    overrides = {"time.duration": 0.001, "output.contacts": True}
+    interphase.run(SETTLING, tmp_path / "cli", overrides=overrides, threads=1)
+    sim = interphase.Simulation.from_file(SETTLING, overrides=overrides, threads=1)
     sim.run(every=333, callback=lambda s: s.positions)  # reading the state changes nothing
-    final = np.genfromtxt(tmp_path / "cli" / "snapshots" / "final.csv", delimiter=",", names=True)
+    final = interphase.read_snapshot(tmp_path / "cli" / "snapshots" / "final.csv")
     order = np.argsort(final["id"])
-    assert np.array_equal(sim.ids, final["id"][order].astype(np.int64))
+    assert np.array_equal(sim.ids, final["id"][order])
     snap = sim.snapshot()
     for column in ("x", "y", "rotation", "vx", "vy", "omega", "fx", "fy", "torque", "mass"):
         assert np.array_equal(snap[column], final[column][order]), column
+    # Still falling: no contact yet, in the file as in the simulation.
+    assert len(interphase.read_contacts(tmp_path / "cli" / "snapshots" / "final-contacts.csv")["i"]) == 0
+    assert len(sim.contacts()["i"]) == 0
+    with pytest.raises(interphase.InputError, match="final.csv"):
+        interphase.read_contacts(tmp_path / "cli" / "snapshots" / "final.csv")
 
 
 def shuffled_pile(seed, n=240):
