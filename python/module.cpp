@@ -1,7 +1,8 @@
 // The Python module's compiled part, interphase._interphase: the library's exceptions as
 // Python ones, the four orientation theories, the strain of snapshots given as numpy arrays or
-// as files, and runs and band analyses exactly as the command line makes them.
-// python/interphase/__init__.py is the package around it (docs/python.md).
+// as files, snapshot and contacts files read into arrays, and runs and band analyses exactly as
+// the command line makes them. The engine's classes are engine_bindings.cpp's;
+// python/interphase/__init__.py is the package around them (docs/python.md).
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
