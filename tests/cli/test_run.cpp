@@ -160,13 +160,16 @@ TEST_CASE("interphase run of a small interface shear test writes the contract's 
   // ffprobe; the frames it was made from are gone.
   REQUIRE(fs::exists(out / "figures" / "shear.mp4"));
   CHECK_FALSE(fs::exists(out / "frames"));
-  const fs::path probe = dir.path() / "probe.txt";
-  const std::string command =
-      "ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames "
-      "-of csv=p=0 '" +
-      (out / "figures" / "shear.mp4").string() + "' > '" + probe.string() + "'";
-  REQUIRE(std::system(command.c_str()) == 0);
-  CHECK(slurp(probe) == "5\n");
+  // The frames ffprobe decodes from a run's animation, as it prints their count.
+  const auto decoded_frames = [&](const fs::path& run) {
+    const fs::path probe = dir.path() / "probe.txt";
+    const std::string command =
+        "ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames -of csv=p=0 '" +
+        (run / "figures" / "shear.mp4").string() + "' > '" + probe.string() + "'";
+    REQUIRE(std::system(command.c_str()) == 0);
+    return slurp(probe);
+  };
+  CHECK(decoded_frames(out) == "5\n");
 
   // Stopped at 0.1 mm and resumed on another thread count: the same outputs, to the byte.
   const fs::path split = dir.path() / "split";
@@ -197,12 +200,7 @@ TEST_CASE("interphase run of a small interface shear test writes the contract's 
   const fs::path framed = dir.path() / "framed";
   REQUIRE(run_main({"run", file.string(), "--out", framed.string(), "--no-progress", "--stop-at", "0.04"}).status == 0);
   REQUIRE(run_main({"run", "--resume", framed.string(), "--no-progress"}).status == 0);
-  const std::string framed_probe =
-      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-      "stream=nb_read_frames -of csv=p=0 '" +
-      (framed / "figures" / "shear.mp4").string() + "' > '" + probe.string() + "'";
-  REQUIRE(std::system(framed_probe.c_str()) == 0);
-  CHECK(slurp(probe) == "5\n");
+  CHECK(decoded_frames(framed) == "5\n");
   // A finished run has nothing to resume; a changed scene refuses to resume.
   const auto again = run_main({"run", "--resume", split.string(), "--no-progress"});
   CHECK(again.status == 2);
