@@ -7,13 +7,13 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <exception>
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "bindings.hpp"
@@ -21,6 +21,7 @@
 #include "interphase/core/engine/any_world.hpp"
 #include "interphase/core/engine/state_archive.hpp"
 #include "interphase/core/error.hpp"
+#include "interphase/core/io/csv_table.hpp"
 #include "scene_loader.hpp"
 #include "simulation.hpp"
 
@@ -354,32 +355,14 @@ std::int64_t run_simulation(const std::shared_ptr<PySimulation>& self, std::opti
 
 /// The columns of series.csv as arrays (step as integers).
 py::dict series_of(const std::string& csv) {
-  std::vector<std::string> names;
-  std::vector<std::vector<double>> columns;
-  std::size_t at = 0;
-  const auto line_end = [&] { return std::min(csv.find('\n', at), csv.size()); };
-  std::size_t end = line_end();
-  for (std::size_t b = at; b <= end; ++b)
-    if (b == end || csv[b] == ',') {
-      names.push_back(csv.substr(at, b - at));
-      at = b + 1;
-    }
-  columns.resize(names.size());
-  at = end + 1;
-  while (at < csv.size()) {
-    end = line_end();
-    std::size_t c = 0;
-    for (const char* p = csv.data() + at; p < csv.data() + end && c < columns.size(); ++c) {
-      double v = 0.0;
-      const auto r = std::from_chars(p, csv.data() + end, v);
-      columns[c].push_back(v);
-      p = r.ptr + 1;
-    }
-    at = end + 1;
-  }
+  std::vector<std::string_view> header;
+  io::split(std::string_view(csv).substr(0, csv.find('\n')), ',', header);
+  const std::vector<std::string> names(header.begin(), header.end());
+  const io::CsvColumns table = io::read_csv_columns(csv, "series.csv", names);
   py::dict d;
   for (std::size_t c = 0; c < names.size(); ++c) {
-    py::array_t<double> a(static_cast<py::ssize_t>(columns[c].size()), columns[c].data());
+    py::array_t<double> a(static_cast<py::ssize_t>(table.rows.size()));
+    for (std::size_t r = 0; r < table.rows.size(); ++r) a.mutable_data()[r] = table.rows[r][c];
     d[py::str(names[c])] = names[c] == "step" ? py::object(a.attr("astype")("int64")) : py::object(a);
   }
   return d;
